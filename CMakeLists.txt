@@ -1,0 +1,84 @@
+cmake_minimum_required(VERSION 3.25)
+project(fhdrl VERSION 0.1.0 DESCRIPTION "Frontier-heuristic + TD3 exploration for 2D robots" LANGUAGES CXX)
+
+option(FHDRL_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(FHDRL_BUILD_APPS "Build the command-line apps" ON)
+option(FHDRL_BUILD_BENCHMARKS "Build fhdrl_microbench (Google Benchmark)" OFF)
+option(FHDRL_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+if(FHDRL_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(GNUInstallDirs)
+include(cmake/FhdrlModule.cmake)
+
+# ---- dependencies (all Debian packages) ----
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc videoio)
+find_package(box2d 2.4 REQUIRED)
+find_package(octomap REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# ---- modules, lowest level first; a module links only downward (DESIGN.md) ----
+fhdrl_add_module(core        PUBLIC Eigen3::Eigen)
+fhdrl_add_module(io          PUBLIC fhdrl::core PRIVATE yaml-cpp opencv_core opencv_imgcodecs nlohmann_json::nlohmann_json)
+fhdrl_add_module(frontier    PUBLIC fhdrl::core)
+fhdrl_add_module(scoring     PUBLIC fhdrl::core fhdrl::frontier)
+fhdrl_add_module(mapping     PUBLIC fhdrl::core PRIVATE octomap octomath)
+fhdrl_add_module(sim         PUBLIC fhdrl::core PRIVATE box2d::box2d)
+fhdrl_add_module(nn          PUBLIC fhdrl::core fhdrl::io)
+fhdrl_add_module(planning    PUBLIC fhdrl::core PRIVATE opencv_core opencv_imgproc)
+fhdrl_add_module(control     PUBLIC fhdrl::core fhdrl::nn fhdrl::planning)
+fhdrl_add_module(viz         PUBLIC fhdrl::core fhdrl::frontier PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
+fhdrl_add_module(exploration PUBLIC fhdrl::core fhdrl::io fhdrl::frontier fhdrl::scoring fhdrl::mapping
+                                    fhdrl::sim fhdrl::nn fhdrl::planning fhdrl::control fhdrl::viz
+                             PRIVATE nlohmann_json::nlohmann_json)
+
+add_library(fhdrl INTERFACE)
+add_library(fhdrl::fhdrl ALIAS fhdrl)
+target_link_libraries(fhdrl INTERFACE ${FHDRL_MODULES})
+install(TARGETS fhdrl EXPORT fhdrlTargets)
+
+if(FHDRL_BUILD_APPS)
+  find_package(CLI11 REQUIRED)
+  file(GLOB FHDRL_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)
+  foreach(app_source ${FHDRL_APP_SOURCES})
+    get_filename_component(app ${app_source} NAME_WE)
+    add_executable(${app} ${app_source})
+    target_link_libraries(${app} PRIVATE fhdrl::fhdrl CLI11::CLI11 nlohmann_json::nlohmann_json fhdrl_warnings)
+    target_compile_definitions(${app} PRIVATE FHDRL_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+                                              FHDRL_INSTALLED_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/fhdrl")
+    install(TARGETS ${app} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  endforeach()
+endif()
+
+if(FHDRL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(FHDRL_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+# ---- install + package config so that find_package(fhdrl) works ----
+include(CMakePackageConfigHelpers)
+install(DIRECTORY include/fhdrl DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/fhdrl OPTIONAL)
+install(EXPORT fhdrlTargets NAMESPACE fhdrl:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fhdrl)
+configure_package_config_file(cmake/fhdrlConfig.cmake.in ${PROJECT_BINARY_DIR}/fhdrlConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fhdrl)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/fhdrlConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/fhdrlConfig.cmake ${PROJECT_BINARY_DIR}/fhdrlConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fhdrl)

@@ -1,0 +1,39 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One GoogleTest executable per module: tests/<module>/*.cpp -> fhdrl_<module>_tests.
+set(FHDRL_TEST_ENV
+  "FHDRL_SHARED_MAPS=${PROJECT_SOURCE_DIR}/../shared/maps"
+  "FHDRL_DATA_DIR=${PROJECT_SOURCE_DIR}/data"
+  "FHDRL_TEST_DATA=${PROJECT_SOURCE_DIR}/tests/data"
+  "FHDRL_BIN_DIR=${PROJECT_BINARY_DIR}")
+foreach(module core io frontier scoring mapping sim nn planning control viz exploration apps)
+  file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
+  if(NOT test_sources)
+    continue()
+  endif()
+  set(target fhdrl_${module}_tests)
+  add_executable(${target} ${test_sources})
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${target} PRIVATE fhdrl::fhdrl GTest::gtest GTest::gtest_main fhdrl_warnings nlohmann_json::nlohmann_json)
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${FHDRL_TEST_ENV}" TIMEOUT 900)
+endforeach()
+if(TARGET fhdrl_apps_tests AND FHDRL_BUILD_APPS)
+  # app tests call the executables
+  file(GLOB FHDRL_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)
+  foreach(app_source ${FHDRL_APP_SOURCES})
+    get_filename_component(app ${app_source} NAME_WE)
+    add_dependencies(fhdrl_apps_tests ${app})
+  endforeach()
+endif()
+
+# find_package(fhdrl) from an installed tree, exactly as a user's project would do it.
+if(NOT FHDRL_SANITIZE)
+  add_test(NAME consumer.find_package
+    COMMAND ${CMAKE_COMMAND}
+      -DFHDRL_BUILD_DIR=${PROJECT_BINARY_DIR}
+      -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+      -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer_test
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+  set_tests_properties(consumer.find_package PROPERTIES LABELS slow TIMEOUT 600)
+endif()
