@@ -1,6 +1,14 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Extra libraries a suite needs beyond its own module (e.g. maps loaded from io).
+set(FHDRL_TEST_EXTRA_LIBS_frontier fhdrl::io fhdrl::planning)
+set(FHDRL_TEST_EXTRA_LIBS_scoring fhdrl::io fhdrl::planning)
+set(FHDRL_TEST_EXTRA_LIBS_mapping fhdrl::io fhdrl::sim)
+set(FHDRL_TEST_EXTRA_LIBS_sim fhdrl::io)
+set(FHDRL_TEST_EXTRA_LIBS_planning fhdrl::io)
+set(FHDRL_TEST_EXTRA_LIBS_control fhdrl::sim fhdrl::io)
+
 # One GoogleTest executable per module: tests/<module>/*.cpp -> fhdrl_<module>_tests.
 set(FHDRL_TEST_ENV
   "FHDRL_SHARED_MAPS=${PROJECT_SOURCE_DIR}/../shared/maps"
@@ -15,7 +23,15 @@ foreach(module core io frontier scoring mapping sim nn planning control viz expl
   set(target fhdrl_${module}_tests)
   add_executable(${target} ${test_sources})
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${target} PRIVATE fhdrl::fhdrl GTest::gtest GTest::gtest_main fhdrl_warnings nlohmann_json::nlohmann_json)
+  # Each suite links only its own module (and what that module pulls in), so one module's
+  # half-written code never blocks another module's tests. Cross-module suites link the umbrella.
+  if(module STREQUAL "apps")
+    set(under_test fhdrl::fhdrl)
+  else()
+    set(under_test fhdrl::${module})
+  endif()
+  target_link_libraries(${target} PRIVATE ${under_test} ${FHDRL_TEST_EXTRA_LIBS_${module}}
+                                          GTest::gtest GTest::gtest_main fhdrl_warnings nlohmann_json::nlohmann_json)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${FHDRL_TEST_ENV}" TIMEOUT 900)
 endforeach()
 if(TARGET fhdrl_apps_tests AND FHDRL_BUILD_APPS)
