@@ -4,10 +4,10 @@ include(GoogleTest)
 # Extra libraries a suite needs beyond its own module (e.g. maps loaded from io).
 set(FHDRL_TEST_EXTRA_LIBS_frontier fhdrl::io fhdrl::planning)
 set(FHDRL_TEST_EXTRA_LIBS_scoring fhdrl::io fhdrl::planning)
-set(FHDRL_TEST_EXTRA_LIBS_mapping fhdrl::io fhdrl::sim)
+set(FHDRL_TEST_EXTRA_LIBS_mapping fhdrl::io)
 set(FHDRL_TEST_EXTRA_LIBS_sim fhdrl::io)
 set(FHDRL_TEST_EXTRA_LIBS_planning fhdrl::io)
-set(FHDRL_TEST_EXTRA_LIBS_control fhdrl::sim fhdrl::io)
+set(FHDRL_TEST_EXTRA_LIBS_control fhdrl::io)
 
 # One GoogleTest executable per module: tests/<module>/*.cpp -> fhdrl_<module>_tests.
 set(FHDRL_TEST_ENV
