@@ -2,7 +2,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # Extra libraries a suite needs beyond its own module (e.g. maps loaded from io).
-set(FHDRL_TEST_EXTRA_LIBS_frontier fhdrl::io fhdrl::planning)
+set(FHDRL_TEST_EXTRA_LIBS_frontier "")
 set(FHDRL_TEST_EXTRA_LIBS_scoring fhdrl::io fhdrl::planning)
 set(FHDRL_TEST_EXTRA_LIBS_mapping fhdrl::io)
 set(FHDRL_TEST_EXTRA_LIBS_sim fhdrl::io)
