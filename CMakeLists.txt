@@ -43,7 +43,7 @@ fhdrl_add_module(control     PUBLIC fhdrl::core fhdrl::nn fhdrl::planning)
 fhdrl_add_module(viz         PUBLIC fhdrl::core fhdrl::frontier opencv_core PRIVATE opencv_imgproc opencv_imgcodecs opencv_videoio)
 fhdrl_add_module(exploration PUBLIC fhdrl::core fhdrl::io fhdrl::frontier fhdrl::scoring fhdrl::mapping
                                     fhdrl::sim fhdrl::nn fhdrl::planning fhdrl::control fhdrl::viz
-                             PRIVATE nlohmann_json::nlohmann_json)
+                             PRIVATE nlohmann_json::nlohmann_json yaml-cpp)
 
 add_library(fhdrl INTERFACE)
 add_library(fhdrl::fhdrl ALIAS fhdrl)

@@ -1,0 +1,38 @@
+#pragma once
+/// The ground truth an exploration run is measured against: the free space the robot can reach.
+#include <fhdrl/core/occupancy_grid.hpp>
+#include <fhdrl/core/types.hpp>
+#include <fhdrl/planning/inflation.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace fhdrl {
+
+/// Free ground-truth cells that count towards the exploration rate. A cell counts when it is
+/// free and lies within the robot's body reach of a cell its centre can reach from the start:
+/// centre cells are the costmap cells below inscribed cost (the same rule the planner obeys), 8-connected
+/// from the start; the reach is inscribed_radius plus one cell, so the strips along walls count but rooms
+/// behind gaps narrower than the robot do not.
+class ExplorableArea {
+ public:
+  /// Computes the area from the ground truth (cells, map frame) and the start pose (map frame, metres).
+  /// Throws ParameterError when the start's cell is not traversable.
+  ExplorableArea(const OccupancyGrid& ground_truth, const Pose2& start, const InflationConfig& inflation);
+
+  /// Row-major mask over the ground truth's cells: 1 where the cell counts.
+  const std::vector<std::uint8_t>& mask() const { return mask_; }
+  /// Number of cells that count.
+  std::size_t cell_count() const { return count_; }
+  /// Area that counts, square metres.
+  double area_m2() const;
+  /// Percentage (0..100) of the counted cells that `explored` (same geometry) knows as free.
+  double exploration_rate(const OccupancyGrid& explored) const;
+
+ private:
+  GridGeometry geometry_;
+  std::vector<std::uint8_t> mask_;
+  std::size_t count_ = 0;
+};
+
+}  // namespace fhdrl

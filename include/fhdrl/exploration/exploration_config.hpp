@@ -1,0 +1,61 @@
+#pragma once
+/// Everything one exploration trial is configured by, with the defaults of `fhdrl_explore`.
+#include <fhdrl/control/regulated_pure_pursuit.hpp>
+#include <fhdrl/frontier/frontier_detector.hpp>
+#include <fhdrl/mapping/mapper.hpp>
+#include <fhdrl/planning/astar.hpp>
+#include <fhdrl/planning/inflation.hpp>
+#include <fhdrl/scoring/heuristic_config.hpp>
+#include <fhdrl/sim/sim_config.hpp>
+
+#include <string>
+
+namespace fhdrl {
+
+/// When and how the loop re-selects goals, gives up on them and ends.
+struct LoopConfig {
+  double control_hz = 20.0;          ///< controller rate, Hz (physics_hz must be a multiple)
+  double map_update_period_s = 0.5;  ///< costmap refresh and path check period, seconds of sim time
+  double reselect_period_s = 2.0;    ///< periodic frontier re-selection, seconds of sim time
+  /// A new frontier preempts the current goal only when its h is lower by this fraction of |h|
+  /// (and by at least hysteresis_abs); this is what stops two frontiers trading places.
+  double hysteresis = 0.15;
+  double hysteresis_abs = 0.02;
+  double min_goal_time_s = 3.0;      ///< a goal is kept at least this long unless it is reached or vanishes
+  double goal_match_radius_m = 1.0;  ///< a frontier still "is" the goal when its goal point lies this close, metres
+  double goal_moved_m = 0.3;         ///< replan when the goal point moves more than this, metres
+  double replan_period_s = 5.0;      ///< replan periodically anyway, seconds
+  double blacklist_radius_m = 0.6;   ///< frontiers whose goal or centroid lie this close to a blacklisted point are skipped
+  double progress_distance_m = 0.1;  ///< progress = remaining path length shrinking by this much, metres
+  double progress_timeout_s = 10.0;  ///< no progress for this long -> a recovery
+  int max_recoveries = 2;            ///< recoveries per goal before it is blacklisted (the 30 s of explore_lite)
+  double termination_confirm_s = 3.0; ///< "no reachable frontier" must hold this long before the run ends
+  double time_limit_s = 10800.0;     ///< simulated seconds; the run ends uncompleted after this
+  double timeline_period_s = 1.0;    ///< timeline sampling period, seconds (1 Hz)
+  double trajectory_spacing_m = 0.05;///< trajectory points at least this far apart, metres
+  /// Throws ParameterError naming the field and the bad value.
+  void validate() const;
+};
+
+struct ExplorationConfig {
+  SimConfig sim;
+  std::string mapper = "logodds";  ///< "logodds" | "octomap"
+  MapperConfig mapping;
+  InflationConfig inflation;
+  FrontierConfig frontier;
+  std::string selector = "fh";     ///< see selector_names()
+  HeuristicConfig heuristic;
+  PlannerConfig planner;
+  RppConfig controller;
+  LoopConfig loop;
+  /// Validates every member; throws ParameterError naming the field and the bad value.
+  void validate() const;
+};
+
+/// Reads a YAML file over `base`: every key present overrides the field of the same name
+/// (sections sim, robot, lidar, obstacles, mapping, inflation, frontier, heuristic, planner,
+/// controller, loop). Unknown keys are errors (FormatError naming the file and key), so a typo
+/// never silently falls back to a default.
+ExplorationConfig load_exploration_config(const std::string& yaml_path, const ExplorationConfig& base = {});
+
+}  // namespace fhdrl

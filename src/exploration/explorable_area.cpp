@@ -1,0 +1,77 @@
+#include <fhdrl/core/error.hpp>
+#include <fhdrl/exploration/explorable_area.hpp>
+
+#include <cmath>
+#include <sstream>
+
+namespace fhdrl {
+
+ExplorableArea::ExplorableArea(const OccupancyGrid& ground_truth, const Pose2& start, const InflationConfig& inflation)
+    : geometry_(ground_truth.geometry), mask_(ground_truth.geometry.size(), 0) {
+  const GridGeometry& g = geometry_;
+  const Costmap costmap = inflate(ground_truth, inflation);
+  const Cell start_cell = g.cell_of(start.position());
+  if (!g.contains(start_cell) || !Costmap::traversable(costmap.at(start_cell))) {
+    std::ostringstream os;
+    os << "start (" << start.x << ", " << start.y << ") is not a cell the robot centre may occupy "
+       << "(too close to an obstacle or off the map)";
+    throw ParameterError("start", os.str());
+  }
+
+  // Cells the robot centre reaches: flood fill over traversable costmap cells.
+  std::vector<std::uint8_t> reached(g.size(), 0);
+  std::vector<std::size_t> queue{g.index(start_cell)};
+  reached[queue.front()] = 1;
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const Cell c = g.cell(queue[head]);
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const Cell n{c.x + dx, c.y + dy};
+        if ((dx == 0 && dy == 0) || !g.contains(n)) continue;
+        const std::size_t i = g.index(n);
+        if (reached[i] || !Costmap::traversable(costmap.data[i])) continue;
+        reached[i] = 1;
+        queue.push_back(i);
+      }
+    }
+  }
+
+  // The body reaches a disc around every centre cell; stamping the disc on the boundary of the
+  // reached set is enough, since the interior is reached already.
+  const int r = static_cast<int>(std::ceil(inflation.inscribed_radius / g.resolution)) + 1;
+  const double r2 = static_cast<double>(r) * r;
+  for (std::size_t i : queue) {
+    mask_[i] = 1;
+    const Cell c = g.cell(i);
+    bool boundary = false;
+    for (int dy = -1; dy <= 1 && !boundary; ++dy)
+      for (int dx = -1; dx <= 1 && !boundary; ++dx) {
+        const Cell n{c.x + dx, c.y + dy};
+        boundary = !g.contains(n) || !reached[g.index(n)];
+      }
+    if (!boundary) continue;
+    for (int dy = -r; dy <= r; ++dy)
+      for (int dx = -r; dx <= r; ++dx) {
+        const Cell n{c.x + dx, c.y + dy};
+        if (dx * dx + dy * dy <= r2 && g.contains(n)) mask_[g.index(n)] = 1;
+      }
+  }
+  for (std::size_t i = 0; i < mask_.size(); ++i) {
+    mask_[i] = mask_[i] && OccupancyGrid::classify(ground_truth.data[i]) == CellState::Free;
+    count_ += mask_[i];
+  }
+}
+
+double ExplorableArea::area_m2() const { return static_cast<double>(count_) * geometry_.resolution * geometry_.resolution; }
+
+double ExplorableArea::exploration_rate(const OccupancyGrid& explored) const {
+  if (count_ == 0) return 0.0;
+  std::size_t known = 0;
+  const std::size_t n = mask_.size();
+  const std::int8_t* data = explored.data.data();
+  for (std::size_t i = 0; i < n; ++i)
+    known += mask_[i] & static_cast<std::uint8_t>(data[i] >= 0 && data[i] < OccupancyGrid::kOccupiedThreshold);
+  return 100.0 * static_cast<double>(known) / static_cast<double>(count_);
+}
+
+}  // namespace fhdrl

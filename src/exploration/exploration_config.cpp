@@ -1,0 +1,178 @@
+#include <fhdrl/core/error.hpp>
+#include <fhdrl/exploration/exploration_config.hpp>
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <functional>
+#include <map>
+
+namespace fhdrl {
+
+void LoopConfig::validate() const {
+  auto positive = [](double v, const char* field) { require(std::isfinite(v) && v > 0.0, field, "> 0", v); };
+  auto non_negative = [](double v, const char* field) { require(std::isfinite(v) && v >= 0.0, field, ">= 0", v); };
+  positive(control_hz, "loop.control_hz");
+  positive(map_update_period_s, "loop.map_update_period_s");
+  positive(reselect_period_s, "loop.reselect_period_s");
+  non_negative(hysteresis, "loop.hysteresis");
+  non_negative(hysteresis_abs, "loop.hysteresis_abs");
+  non_negative(min_goal_time_s, "loop.min_goal_time_s");
+  positive(goal_match_radius_m, "loop.goal_match_radius_m");
+  positive(goal_moved_m, "loop.goal_moved_m");
+  positive(replan_period_s, "loop.replan_period_s");
+  non_negative(blacklist_radius_m, "loop.blacklist_radius_m");
+  positive(progress_distance_m, "loop.progress_distance_m");
+  positive(progress_timeout_s, "loop.progress_timeout_s");
+  require(max_recoveries >= 0, "loop.max_recoveries", ">= 0", max_recoveries);
+  non_negative(termination_confirm_s, "loop.termination_confirm_s");
+  positive(time_limit_s, "loop.time_limit_s");
+  positive(timeline_period_s, "loop.timeline_period_s");
+  non_negative(trajectory_spacing_m, "loop.trajectory_spacing_m");
+}
+
+void ExplorationConfig::validate() const {
+  sim.validate();
+  mapping.validate();
+  inflation.validate();
+  frontier.validate();
+  heuristic.validate();
+  planner.validate();
+  controller.validate();
+  loop.validate();
+  const double steps = sim.physics_hz / loop.control_hz;
+  require(std::abs(steps - std::round(steps)) < 1e-9 && steps >= 1.0, "loop.control_hz",
+          "a divisor of sim.physics_hz (" + std::to_string(sim.physics_hz) + ")", loop.control_hz);
+  if (mapper != "logodds" && mapper != "octomap")
+    throw ParameterError("mapping.backend", "must be logodds or octomap, got " + mapper);
+}
+
+namespace {
+
+// One table of YAML keys per section: adding a field means adding one line here.
+using Setter = std::function<void(const YAML::Node&)>;
+using Section = std::map<std::string, Setter>;
+
+template <typename T>
+Setter set(T& field) {
+  return [&field](const YAML::Node& node) { field = node.as<T>(); };
+}
+
+std::map<std::string, Section> sections(ExplorationConfig& c) {
+  std::map<std::string, Section> s;
+  s["sim"] = {{"physics_hz", set(c.sim.physics_hz)},
+              {"velocity_iterations", set(c.sim.velocity_iterations)},
+              {"position_iterations", set(c.sim.position_iterations)},
+              {"treat_unknown_as_solid", set(c.sim.treat_unknown_as_solid)}};
+  s["robot"] = {{"length", set(c.sim.robot.length)},           {"width", set(c.sim.robot.width)},
+                {"disc_footprint", set(c.sim.robot.disc_footprint)}, {"max_v", set(c.sim.robot.max_v)},
+                {"max_omega", set(c.sim.robot.max_omega)},     {"max_accel_v", set(c.sim.robot.max_accel_v)},
+                {"max_accel_omega", set(c.sim.robot.max_accel_omega)}};
+  s["lidar"] = {{"beams", set(c.sim.lidar.beams)},           {"range_min", set(c.sim.lidar.range_min)},
+                {"range_max", set(c.sim.lidar.range_max)},   {"rate_hz", set(c.sim.lidar.rate_hz)},
+                {"noise_stddev", set(c.sim.lidar.noise_stddev)}, {"dropout", set(c.sim.lidar.dropout)},
+                {"use_broadphase", set(c.sim.lidar.use_broadphase)}};
+  s["obstacles"] = {{"count", set(c.sim.obstacles.count)},
+                    {"size", set(c.sim.obstacles.size)},
+                    {"speed", set(c.sim.obstacles.speed)},
+                    {"min_start_distance", set(c.sim.obstacles.min_start_distance)},
+                    {"shape", [&c](const YAML::Node& n) {
+                       const auto v = n.as<std::string>();
+                       if (v != "box" && v != "cylinder") throw ParameterError("obstacles.shape", "must be box or cylinder, got " + v);
+                       c.sim.obstacles.shape = v == "box" ? DynamicObstaclesConfig::Shape::Box : DynamicObstaclesConfig::Shape::Cylinder;
+                     }},
+                    {"motion", [&c](const YAML::Node& n) {
+                       const auto v = n.as<std::string>();
+                       if (v != "patrol" && v != "bounce") throw ParameterError("obstacles.motion", "must be patrol or bounce, got " + v);
+                       c.sim.obstacles.motion = v == "patrol" ? DynamicObstaclesConfig::Motion::Patrol : DynamicObstaclesConfig::Motion::Bounce;
+                     }}};
+  s["mapping"] = {{"backend", set(c.mapper)},
+                  {"prob_hit", set(c.mapping.prob_hit)},
+                  {"prob_miss", set(c.mapping.prob_miss)},
+                  {"clamp_min", set(c.mapping.clamp_min)},
+                  {"clamp_max", set(c.mapping.clamp_max)},
+                  {"occupancy_threshold", set(c.mapping.occupancy_threshold)}};
+  s["inflation"] = {{"inscribed_radius", set(c.inflation.inscribed_radius)},
+                    {"inflation_radius", set(c.inflation.inflation_radius)},
+                    {"cost_scaling_factor", set(c.inflation.cost_scaling_factor)},
+                    {"inflate_unknown", set(c.inflation.inflate_unknown)}};
+  s["frontier"] = {{"min_size_m", set(c.frontier.min_size_m)},
+                   {"goal_search_radius_m", set(c.frontier.goal_search_radius_m)},
+                   {"start_search_radius_m", set(c.frontier.start_search_radius_m)}};
+  s["heuristic"] = {{"selector", set(c.selector)},
+                    {"alpha", set(c.heuristic.alpha)},
+                    {"beta", set(c.heuristic.beta)},
+                    {"gamma", set(c.heuristic.gamma)},
+                    {"cfe_lambda", set(c.heuristic.cfe_lambda)},
+                    {"cfe_sensor_range_m", set(c.heuristic.cfe_sensor_range_m)},
+                    {"gdae_l1_m", set(c.heuristic.gdae_l1_m)},
+                    {"gdae_l2_m", set(c.heuristic.gdae_l2_m)},
+                    {"gdae_kernel_cells", set(c.heuristic.gdae_kernel_cells)}};
+  s["planner"] = {{"cost_weight", set(c.planner.cost_weight)},
+                  {"allow_unknown", set(c.planner.allow_unknown)},
+                  {"unknown_cost", set(c.planner.unknown_cost)}};
+  s["controller"] = {{"max_linear_vel", set(c.controller.max_linear_vel)},
+                     {"max_angular_vel", set(c.controller.max_angular_vel)},
+                     {"lookahead_time", set(c.controller.lookahead_time)},
+                     {"min_lookahead_dist", set(c.controller.min_lookahead_dist)},
+                     {"max_lookahead_dist", set(c.controller.max_lookahead_dist)},
+                     {"goal_tolerance", set(c.controller.goal_tolerance)},
+                     {"rotate_to_heading_min_angle", set(c.controller.rotate_to_heading_min_angle)}};
+  s["loop"] = {{"control_hz", set(c.loop.control_hz)},
+               {"map_update_period_s", set(c.loop.map_update_period_s)},
+               {"reselect_period_s", set(c.loop.reselect_period_s)},
+               {"hysteresis", set(c.loop.hysteresis)},
+               {"hysteresis_abs", set(c.loop.hysteresis_abs)},
+               {"min_goal_time_s", set(c.loop.min_goal_time_s)},
+               {"goal_match_radius_m", set(c.loop.goal_match_radius_m)},
+               {"replan_period_s", set(c.loop.replan_period_s)},
+               {"blacklist_radius_m", set(c.loop.blacklist_radius_m)},
+               {"progress_timeout_s", set(c.loop.progress_timeout_s)},
+               {"max_recoveries", set(c.loop.max_recoveries)},
+               {"termination_confirm_s", set(c.loop.termination_confirm_s)},
+               {"time_limit_s", set(c.loop.time_limit_s)}};
+  return s;
+}
+
+}  // namespace
+
+ExplorationConfig load_exploration_config(const std::string& yaml_path, const ExplorationConfig& base) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(yaml_path);
+  } catch (const YAML::BadFile&) {
+    throw FileError(yaml_path, "cannot open the config file");
+  } catch (const YAML::Exception& e) {
+    throw FormatError(yaml_path, std::string("malformed YAML: ") + e.what());
+  }
+  ExplorationConfig config = base;
+  if (root.IsNull()) return config;
+  if (!root.IsMap()) throw FormatError(yaml_path, "expected a mapping of sections at the top level");
+  auto table = sections(config);
+  for (const auto& section : root) {
+    const auto name = section.first.as<std::string>();
+    const auto it = table.find(name);
+    if (it == table.end()) throw FormatError(yaml_path, "unknown section '" + name + "'");
+    if (!section.second.IsMap()) throw FormatError(yaml_path, "section '" + name + "' must be a mapping");
+    for (const auto& entry : section.second) {
+      const auto key = entry.first.as<std::string>();
+      const auto setter = it->second.find(key);
+      if (setter == it->second.end()) throw FormatError(yaml_path, "unknown key '" + name + "." + key + "'");
+      try {
+        setter->second(entry.second);
+      } catch (const YAML::Exception&) {
+        throw FormatError(yaml_path, "'" + name + "." + key + "' has the wrong type");
+      } catch (const ParameterError& e) {
+        throw FormatError(yaml_path, e.what());
+      }
+    }
+  }
+  try {
+    config.validate();
+  } catch (const ParameterError& e) {
+    throw FormatError(yaml_path, e.what());
+  }
+  return config;
+}
+
+}  // namespace fhdrl

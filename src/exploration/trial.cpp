@@ -1,0 +1,374 @@
+#include <fhdrl/control/recovery.hpp>
+#include <fhdrl/control/regulated_pure_pursuit.hpp>
+#include <fhdrl/core/error.hpp>
+#include <fhdrl/core/rng.hpp>
+#include <fhdrl/exploration/explorable_area.hpp>
+#include <fhdrl/exploration/trial.hpp>
+#include <fhdrl/frontier/frontier_detector.hpp>
+#include <fhdrl/mapping/mapper.hpp>
+#include <fhdrl/planning/astar.hpp>
+#include <fhdrl/planning/inflation.hpp>
+#include <fhdrl/planning/path_utils.hpp>
+#include <fhdrl/scoring/frontier_selector.hpp>
+#include <fhdrl/sim/simulation.hpp>
+#include <fhdrl/sim/start_pose.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace fhdrl {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Shortcuts of the simplified plan stay below this cost, i.e. out of the band a cost-aware A*
+// avoided, so simplification never pulls the path towards walls.
+constexpr int kSimplifyCostLimit = 128;
+
+}  // namespace
+
+struct ExplorationTrial::Impl {
+  // What the loop pursues: a frontier's goal point and the bookkeeping that decides when to give up.
+  struct Goal {
+    Vec2 point;
+    double h = 0.0;
+    double since = 0.0;            // s, when it was adopted
+    double best_remaining = kInf;  // m of plan left, the best seen since the last plan
+    double last_progress = 0.0;    // s
+    int recoveries = 0;
+  };
+  enum class Mode { Idle, Following, Recovering };
+
+  OccupancyGrid truth;
+  ExplorationConfig config;
+  Simulation sim;
+  std::unique_ptr<Mapper> mapper;
+  CostmapInflater inflater;
+  Costmap costmap;
+  FrontierDetector detector;
+  std::unique_ptr<FrontierSelector> selector;
+  AStarPlanner planner;
+  std::unique_ptr<Controller> controller;
+  RecoverySequence recovery;
+  ExplorableArea area;
+  int steps_per_tick = 1;
+  double dt = 0.05;
+
+  TrialResult result;
+  bool done = false;
+  Twist command;
+  Mode mode = Mode::Idle;
+
+  std::vector<Frontier> frontiers;   // last detection, all of them
+  std::vector<Frontier> candidates;  // reachable, not blacklisted
+  bool map_dirty = true;
+  bool force_select = true;
+  bool goal_reached = false;
+  double next_map_update = 0.0;
+  double next_reselect = 0.0;
+  double next_timeline = 0.0;
+  double no_frontier_since = -1.0;
+  double blocked_since = -1.0;
+
+  std::optional<Goal> goal;
+  PlanResult plan_result;
+  Path plan;
+  double last_plan_time = -kInf;
+  std::vector<Vec2> blacklist;
+
+  Impl(const OccupancyGrid& ground_truth, const ExplorationConfig& cfg, const Pose2& start, std::uint64_t seed,
+       std::unique_ptr<Controller> ctrl)
+      : truth(ground_truth),
+        config((cfg.validate(), cfg)),
+        sim(truth, config.sim, start, seed),
+        mapper(make_mapper(config.mapper, truth.geometry, config.mapping)),
+        inflater(config.inflation),
+        costmap(truth.geometry),
+        detector(config.frontier),
+        selector(make_selector(config.selector, config.heuristic)),
+        planner(config.planner),
+        controller(ctrl ? std::move(ctrl) : std::make_unique<RegulatedPurePursuit>(config.controller)),
+        recovery(make_default_recovery()),
+        area(truth, start, config.inflation) {
+    steps_per_tick = static_cast<int>(std::lround(config.sim.physics_hz / config.loop.control_hz));
+    dt = 1.0 / config.loop.control_hz;
+    result.explorable_area_m2 = area.area_m2();
+    result.trajectory.push_back(start.position());
+    if (sim.scan_ready()) integrate_scan();
+  }
+
+  void integrate_scan() {
+    mapper->integrate(sim.last_scan(), sim.sensor_pose());
+    map_dirty = true;
+  }
+
+  void refresh_costmap() {
+    if (!map_dirty) return;
+    inflater.inflate(mapper->grid(), costmap);
+    map_dirty = false;
+  }
+
+  bool blacklisted(const Frontier& f) const {
+    const double r2 = config.loop.blacklist_radius_m * config.loop.blacklist_radius_m;
+    for (const Vec2& b : blacklist) {
+      if ((f.centroid - b).squaredNorm() < r2) return true;
+      if (f.goal && (*f.goal - b).squaredNorm() < r2) return true;
+    }
+    return false;
+  }
+
+  void record(double t) {
+    const Vec2 p = sim.pose().position();
+    if ((p - result.trajectory.back()).norm() >= config.loop.trajectory_spacing_m) result.trajectory.push_back(p);
+    if (t + 1e-9 >= next_timeline) {
+      result.timeline.push_back({t, sim.distance_travelled(), area.exploration_rate(mapper->grid())});
+      next_timeline += config.loop.timeline_period_s;
+    }
+  }
+
+  void finish(bool completed, const char* reason) {
+    done = true;
+    command = {};
+    result.completed = completed;
+    result.end_reason = reason;
+    result.time_s = sim.time();
+    result.distance_m = sim.distance_travelled();
+    result.exploration_rate = area.exploration_rate(mapper->grid());
+    result.collisions = sim.collisions();
+    if (result.timeline.empty() || result.timeline.back().t_s < result.time_s)
+      result.timeline.push_back({result.time_s, result.distance_m, result.exploration_rate});
+    result.trajectory.push_back(sim.pose().position());
+  }
+
+  void give_up_goal() {
+    blacklist.push_back(goal->point);
+    result.blacklist_points.push_back(goal->point);
+    ++result.blacklisted;
+    drop_goal();
+  }
+
+  void drop_goal() {
+    goal.reset();
+    controller->reset();
+    plan.clear();
+    plan_result.cells.clear();
+    mode = Mode::Idle;
+    force_select = true;
+  }
+
+  void adopt(const Frontier& f, double h, double t) {
+    goal = Goal{*f.goal, h, t, kInf, t, 0};
+    ++result.goals;
+    result.goal_points.push_back(*f.goal);
+    make_plan(t);
+  }
+
+  void make_plan(double t) {
+    planner.plan(costmap, sim.pose().position(), goal->point, plan_result);
+    ++result.replans;
+    last_plan_time = t;
+    blocked_since = -1.0;
+    if (plan_result.status == PlanResult::Status::StartBlocked) {
+      // The robot sits where the map now says lethal (a fresh obstacle next to it): back away first.
+      start_recovery();
+      return;
+    }
+    if (!plan_result.ok()) {
+      give_up_goal();  // unreachable
+      return;
+    }
+    plan = simplify_path(plan_result.path, costmap, kSimplifyCostLimit);
+    controller->set_path(plan);
+    goal->best_remaining = path_length(plan);
+    mode = Mode::Following;
+  }
+
+  void start_recovery() {
+    recovery.reset();
+    ++result.recoveries;
+    mode = Mode::Recovering;
+  }
+
+  // Detect, select, and decide whether to keep, replace or give up the current goal.
+  void select_goal(double t) {
+    refresh_costmap();
+    const Pose2 pose = sim.pose();
+    frontiers = detector.detect(mapper->grid(), costmap, pose);
+    candidates.clear();
+    for (const Frontier& f : frontiers)
+      if (f.reachable() && !blacklisted(f)) candidates.push_back(f);
+
+    const SelectionContext context{costmap, pose, &detector.path_distances()};
+    const Selection selection = selector->select(candidates, context);
+    if (!selection.chosen) {
+      if (goal) drop_goal();
+      force_select = false;
+      if (no_frontier_since < 0.0) no_frontier_since = t;
+      if (t - no_frontier_since >= config.loop.termination_confirm_s) finish(true, "no_frontiers");
+      return;
+    }
+    no_frontier_since = -1.0;
+    const std::size_t best = *selection.chosen;
+    const double best_h = selection.scores[best].h;
+    if (!goal) {
+      adopt(candidates[best], best_h, t);
+      return;
+    }
+
+    // Which candidate is the current goal's frontier now (goal points drift as the map grows)?
+    std::optional<std::size_t> current;
+    double nearest = config.loop.goal_match_radius_m;
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+      const double d = (*candidates[i].goal - goal->point).norm();
+      if (d < nearest) {
+        nearest = d;
+        current = i;
+      }
+    }
+    if (goal_reached) {
+      goal_reached = false;
+      if (current) {
+        // Reached, yet the frontier persists (it cannot be seen from its goal): give it up.
+        give_up_goal();
+        return;
+      }
+    }
+    if (!current) {  // the frontier vanished: explored, not failed
+      adopt(candidates[best], best_h, t);
+      return;
+    }
+    const double current_h = selection.scores[*current].h;
+    const double margin = std::max(config.loop.hysteresis * std::abs(current_h), config.loop.hysteresis_abs);
+    if (*current != best && t - goal->since >= config.loop.min_goal_time_s && best_h < current_h - margin) {
+      adopt(candidates[best], best_h, t);  // preempted: a better goal, never blacklisted
+      return;
+    }
+    goal->h = current_h;
+    const Vec2 moved_to = *candidates[*current].goal;
+    if ((moved_to - goal->point).norm() > config.loop.goal_moved_m) {
+      goal->point = moved_to;
+      if (mode != Mode::Recovering) make_plan(t);
+    }
+  }
+
+  void check_plan(double t) {
+    if (mode != Mode::Following || !goal) return;
+    const bool blocked = path_blocked(plan_result.cells, costmap);
+    if (blocked || t - last_plan_time >= config.loop.replan_period_s) make_plan(t);
+  }
+
+  void control(double t) {
+    const ControlInput in{sim.pose(), sim.velocity(), &costmap, &sim.last_scan(), dt, t};
+    command = {};
+    if (mode == Mode::Recovering) {
+      const RecoveryOutput out = recovery.update(in);
+      command = out.command;
+      if (out.status != RecoveryOutput::Status::Running) {
+        mode = Mode::Idle;
+        if (goal) make_plan(t);
+      }
+      return;
+    }
+    if (mode != Mode::Following || !goal) return;
+    const ControlOutput out = controller->compute(in);
+    command = out.command;
+    switch (out.status) {
+      case ControlOutput::Status::GoalReached:
+        command = {};
+        mode = Mode::Idle;
+        goal_reached = true;
+        force_select = true;
+        return;
+      case ControlOutput::Status::Blocked:
+        if (blocked_since < 0.0) blocked_since = t;
+        if (t - last_plan_time >= 1.0) make_plan(t);
+        break;
+      case ControlOutput::Status::Running:
+        blocked_since = -1.0;
+        break;
+    }
+    if (!goal || mode != Mode::Following) return;
+    const double remaining = remaining_length(plan, sim.pose().position());
+    if (remaining < goal->best_remaining - config.loop.progress_distance_m) {
+      goal->best_remaining = remaining;
+      goal->last_progress = t;
+    }
+    if (t - goal->last_progress >= config.loop.progress_timeout_s) {
+      if (goal->recoveries >= config.loop.max_recoveries) {
+        give_up_goal();  // stalled
+        return;
+      }
+      ++goal->recoveries;
+      goal->last_progress = t;
+      start_recovery();
+    }
+  }
+
+  bool tick() {
+    if (done) return false;
+    for (int k = 0; k < steps_per_tick; ++k) {
+      sim.step(command);
+      if (sim.scan_ready()) integrate_scan();
+    }
+    const double t = sim.time();
+    record(t);
+    if (t + 1e-9 >= next_map_update) {
+      refresh_costmap();
+      check_plan(t);
+      next_map_update = t + config.loop.map_update_period_s;
+    }
+    if (force_select || t + 1e-9 >= next_reselect) {
+      force_select = false;
+      select_goal(t);
+      next_reselect = t + config.loop.reselect_period_s;
+      if (done) return false;
+    }
+    control(t);
+    if (t + 1e-9 >= config.loop.time_limit_s) {
+      finish(false, "time_limit");
+      return false;
+    }
+    return true;
+  }
+};
+
+ExplorationTrial::ExplorationTrial(const OccupancyGrid& ground_truth, const ExplorationConfig& config,
+                                   const Pose2& start, std::uint64_t seed, std::unique_ptr<Controller> controller)
+    : impl_(std::make_unique<Impl>(ground_truth, config, start, seed, std::move(controller))) {}
+
+ExplorationTrial::~ExplorationTrial() = default;
+
+bool ExplorationTrial::tick() { return impl_->tick(); }
+
+const TrialResult& ExplorationTrial::run(const std::function<void(const ExplorationTrial&)>& on_tick) {
+  while (impl_->tick())
+    if (on_tick) on_tick(*this);
+  if (on_tick) on_tick(*this);
+  return impl_->result;
+}
+
+bool ExplorationTrial::finished() const { return impl_->done; }
+const TrialResult& ExplorationTrial::result() const { return impl_->result; }
+double ExplorationTrial::time() const { return impl_->sim.time(); }
+Pose2 ExplorationTrial::pose() const { return impl_->sim.pose(); }
+double ExplorationTrial::exploration_rate() const { return impl_->area.exploration_rate(impl_->mapper->grid()); }
+const OccupancyGrid& ExplorationTrial::ground_truth() const { return impl_->truth; }
+const OccupancyGrid& ExplorationTrial::explored() const { return impl_->mapper->grid(); }
+const Costmap& ExplorationTrial::costmap() const { return impl_->costmap; }
+const std::vector<Frontier>& ExplorationTrial::frontiers() const { return impl_->frontiers; }
+std::optional<Vec2> ExplorationTrial::goal() const {
+  return impl_->goal ? std::optional<Vec2>(impl_->goal->point) : std::nullopt;
+}
+const Path& ExplorationTrial::plan() const { return impl_->plan; }
+std::vector<Pose2> ExplorationTrial::dynamic_obstacles() const { return impl_->sim.dynamic_obstacle_poses(); }
+const ExplorationConfig& ExplorationTrial::config() const { return impl_->config; }
+
+Pose2 default_start_pose(const OccupancyGrid& ground_truth, const ExplorationConfig& config, std::uint64_t seed) {
+  Rng rng = Rng::derive(seed, 0x57A27);
+  // Clearance beyond the footprint: the planner's inscribed radius exceeds the disc slightly.
+  const double clearance = std::max(0.1, config.inflation.inscribed_radius - config.sim.robot.circumscribed_radius() + 0.1);
+  return random_start_pose(ground_truth, config.sim.robot, rng, clearance, config.sim.treat_unknown_as_solid);
+}
+
+}  // namespace fhdrl

@@ -1,0 +1,60 @@
+#include <fhdrl/exploration/trial_report.hpp>
+#include <fhdrl/io/atomic_file.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+
+namespace fhdrl {
+namespace {
+
+nlohmann::ordered_json deterministic_fields(const TrialResult& r, const TrialInfo& info) {
+  nlohmann::ordered_json j;
+  j["map"] = info.map;
+  j["selector"] = info.selector;
+  j["controller"] = info.controller;
+  j["seed"] = info.seed;
+  j["start"] = {info.start.x, info.start.y, info.start.yaw};
+  j["completed"] = r.completed;
+  j["end_reason"] = r.end_reason;
+  j["time_s"] = r.time_s;
+  j["distance_m"] = r.distance_m;
+  j["exploration_rate"] = r.exploration_rate;
+  j["collisions"] = r.collisions;
+  j["goals"] = r.goals;
+  j["blacklisted"] = r.blacklisted;
+  j["recoveries"] = r.recoveries;
+  j["replans"] = r.replans;
+  j["explorable_area_m2"] = r.explorable_area_m2;
+  return j;
+}
+
+}  // namespace
+
+std::string deterministic_summary_json(const TrialResult& result, const TrialInfo& info) {
+  return deterministic_fields(result, info).dump(2) + "\n";
+}
+
+std::string summary_json(const TrialResult& result, const TrialInfo& info) {
+  nlohmann::ordered_json j = deterministic_fields(result, info);
+  j["wall_s"] = info.wall_s;
+  j["real_time_factor"] = info.wall_s > 0.0 ? result.time_s / info.wall_s : 0.0;
+  return j.dump(2) + "\n";
+}
+
+std::string timeline_csv(const TrialResult& result) {
+  std::string out = "t_s,distance_m,exploration_rate\n";
+  char line[96];
+  for (const TimelineSample& s : result.timeline) {
+    std::snprintf(line, sizeof line, "%.2f,%.4f,%.4f\n", s.t_s, s.distance_m, s.exploration_rate);
+    out += line;
+  }
+  return out;
+}
+
+void write_trial_report(const std::string& dir, const TrialResult& result, const TrialInfo& info) {
+  write_file_atomically(dir + "/summary.json", summary_json(result, info));
+  write_file_atomically(dir + "/timeline.csv", timeline_csv(result));
+}
+
+}  // namespace fhdrl
