@@ -87,6 +87,10 @@ def render(spec):
     else:
         size, segments = tuple(spec["size"]), [tuple(s) for s in spec.get("walls", [])]
     boxes = [tuple(b) for b in spec.get("boxes", [])]
+    k = spec.get("scale", 1.0)
+    size = tuple(v * k for v in size)
+    segments = [tuple(v * k for v in s) for s in segments]
+    boxes = [tuple(v * k for v in b) for b in boxes]
     w, h = int(round(size[0] / res)), int(round(size[1] / res))
     rects = []
     t = wall / 2

@@ -1,0 +1,47 @@
+#pragma once
+// The beam model both backends share (mapper.hpp's file comment), so they differ only in how
+// they trace rays and store cells.
+#include <fhdrl/core/error.hpp>
+#include <fhdrl/core/laser_scan.hpp>
+#include <fhdrl/core/types.hpp>
+#include <fhdrl/mapping/mapper.hpp>
+
+#include <cmath>
+
+namespace fhdrl::mapping_detail {
+
+/// OctoMap's conversion, kept in float so both backends add bit-identical increments.
+inline float logit(double p) { return static_cast<float>(std::log(p / (1.0 - p))); }
+
+/// Calls on_beam(end, is_hit) for every usable beam: end is the map-frame endpoint (metres) of a
+/// hit, pushed hit_extension along the beam, or the range_max point of a no-hit.
+template <class OnBeam>
+void for_each_beam(const LaserScan& scan, const Pose2& pose, double hit_extension, OnBeam&& on_beam) {
+  const double range_max = scan.range_max;
+  const Vec2 origin = pose.position();
+  // One sin/cos pair per scan; beam directions follow by rotation (error ~1e-14 after 360 beams).
+  const double first = pose.yaw + scan.angle_min;
+  double c = std::cos(first), s = std::sin(first);
+  const double ci = std::cos(scan.angle_increment), si = std::sin(scan.angle_increment);
+  for (const float r : scan.ranges) {
+    const Vec2 dir(c, s);
+    const double next_c = c * ci - s * si;
+    s = s * ci + c * si;
+    c = next_c;
+    if (std::isnan(r) || r < scan.range_min) continue;
+    if (std::isfinite(r) && r <= range_max) {
+      on_beam(Vec2(origin + (static_cast<double>(r) + hit_extension) * dir), true);
+    } else if (std::isfinite(range_max) && range_max > 0.0) {
+      on_beam(Vec2(origin + range_max * dir), false);
+    }
+  }
+}
+
+inline void validate_geometry(const GridGeometry& g) {
+  require(g.width > 0, "geometry.width", "> 0", g.width);
+  require(g.height > 0, "geometry.height", "> 0", g.height);
+  require(g.resolution > 0.0 && std::isfinite(g.resolution), "geometry.resolution", "a positive finite number",
+          g.resolution);
+}
+
+}  // namespace fhdrl::mapping_detail
