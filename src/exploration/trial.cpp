@@ -174,8 +174,14 @@ struct ExplorationTrial::Impl {
       start_recovery();
       return;
     }
+    if (plan_result.status == PlanResult::Status::GoalBlocked) {
+      // The map grew and the goal point now lies in the inflated band of a wall just seen: the
+      // frontier is still fine, its goal point is stale. Re-detect instead of blacklisting.
+      drop_goal();
+      return;
+    }
     if (!plan_result.ok()) {
-      give_up_goal();  // unreachable
+      give_up_goal();  // no path: unreachable
       return;
     }
     plan = simplify_path(plan_result.path, costmap, kSimplifyCostLimit);

@@ -1,0 +1,202 @@
+#include <fhdrl/control/controller.hpp>
+#include <fhdrl/core/error.hpp>
+#include <fhdrl/exploration/explorable_area.hpp>
+#include <fhdrl/exploration/trial.hpp>
+#include <fhdrl/exploration/trial_report.hpp>
+#include <fhdrl/io/map_io.hpp>
+#include <fhdrl/scoring/frontier_selector.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <string>
+
+#include "exploration/world_builder.hpp"
+
+namespace fhdrl {
+namespace {
+
+using test::make_world;
+
+std::string data_dir() {
+  const char* d = std::getenv("FHDRL_DATA_DIR");
+  return d ? d : "data";
+}
+
+ExplorationConfig fast_config() {
+  ExplorationConfig c;
+  c.loop.time_limit_s = 1200.0;
+  return c;
+}
+
+// Two rooms joined by a 1.2 m door: small enough to run in a second.
+OccupancyGrid two_rooms() { return make_world(6.0, 4.0, {{2.9, 0.0, 3.1, 1.4}, {2.9, 2.6, 3.1, 4.0}}); }
+
+TEST(ExplorableArea, CountsOnlyWhatTheFootprintReaches) {
+  // A room behind a 0.3 m gap (narrower than the 0.42 m robot) must not count.
+  const OccupancyGrid world = make_world(6.0, 3.0, {{2.9, 0.0, 3.1, 1.35}, {2.9, 1.65, 3.1, 3.0}});
+  const ExplorableArea area(world, {1.0, 1.5, 0.0}, InflationConfig{});
+  const GridGeometry& g = world.geometry;
+  EXPECT_TRUE(area.mask()[g.index(g.cell_of({1.0, 1.5}))]);
+  EXPECT_TRUE(area.mask()[g.index(g.cell_of({0.2, 0.2}))]) << "strips along the walls count";
+  EXPECT_FALSE(area.mask()[g.index(g.cell_of({4.5, 1.5}))]) << "the room behind the gap is not reachable";
+  // Left room interior: 2.75 x 2.7 m of free cells, all within reach of the robot.
+  EXPECT_NEAR(area.area_m2(), 2.75 * 2.7, 0.35);
+}
+
+TEST(ExplorableArea, RejectsStartInWall) {
+  const OccupancyGrid world = two_rooms();
+  EXPECT_THROW(ExplorableArea(world, {3.0, 0.5, 0.0}, InflationConfig{}), ParameterError);
+}
+
+TEST(ExplorationTrial, TwoRoomsCompleteWithoutCollision) {
+  const OccupancyGrid world = two_rooms();
+  for (const std::string& selector : selector_names()) {
+    ExplorationConfig config = fast_config();
+    config.selector = selector;
+    ExplorationTrial trial(world, config, {1.0, 2.0, 0.0}, 1);
+    const TrialResult& r = trial.run();
+    EXPECT_TRUE(r.completed) << selector << ": " << r.end_reason;
+    EXPECT_GE(r.exploration_rate, 97.0) << selector;
+    EXPECT_EQ(r.collisions, 0) << selector;
+    EXPECT_GE(r.goals, 1) << selector;
+    EXPECT_GT(r.distance_m, 1.0) << selector << ": the second room cannot be seen from the start";
+    ASSERT_FALSE(r.timeline.empty());
+    EXPECT_NEAR(r.timeline.back().exploration_rate, r.exploration_rate, 1e-9);
+    for (std::size_t i = 1; i < r.timeline.size(); ++i) {
+      EXPECT_GE(r.timeline[i].t_s, r.timeline[i - 1].t_s);
+      EXPECT_GE(r.timeline[i].distance_m, r.timeline[i - 1].distance_m);
+    }
+  }
+}
+
+TEST(ExplorationTrial, SameSeedSameSummaryBitForBit) {
+  const LoadedMap map = load_map(data_dir() + "/maps/scenario1.yaml");
+  ExplorationConfig config = fast_config();
+  config.sim.obstacles.count = 2;  // moving obstacles draw from the seed too
+  auto run = [&](std::uint64_t seed) {
+    const Pose2 start = default_start_pose(map.grid, config, seed);
+    ExplorationTrial trial(map.grid, config, start, seed);
+    const TrialResult& r = trial.run();
+    return deterministic_summary_json(r, {"scenario1", config.selector, "classical", seed, start, 0.0}) +
+           timeline_csv(r);
+  };
+  const std::string a = run(7);
+  EXPECT_EQ(a, run(7));
+  EXPECT_NE(a, run(8));
+}
+
+TEST(ExplorationTrial, ScenarioOneCompletes) {
+  const LoadedMap map = load_map(data_dir() + "/maps/scenario1.yaml");
+  for (std::uint64_t seed : {1, 2}) {
+    const ExplorationConfig config = fast_config();
+    ExplorationTrial trial(map.grid, config, default_start_pose(map.grid, config, seed), seed);
+    const TrialResult& r = trial.run();
+    EXPECT_TRUE(r.completed) << "seed " << seed;
+    EXPECT_GE(r.exploration_rate, 97.0) << "seed " << seed;
+    EXPECT_EQ(r.collisions, 0) << "seed " << seed;
+  }
+}
+
+// --- the failure modes explore_lite users reported (REFERENCE.md) ---
+
+TEST(FailureModes, UnreachableFrontierBehindNarrowGapEndsTheRun) {
+  // The lidar sees through a 0.3 m gap into a second room the robot cannot enter: the frontier
+  // there is unreachable, the run still ends (completed) and never collides trying.
+  const OccupancyGrid world = make_world(6.0, 3.0, {{2.9, 0.0, 3.1, 1.35}, {2.9, 1.65, 3.1, 3.0}});
+  ExplorationTrial trial(world, fast_config(), {1.5, 1.5, 0.0}, 1);
+  const TrialResult& r = trial.run();
+  EXPECT_TRUE(r.completed) << r.end_reason;
+  EXPECT_GE(r.exploration_rate, 97.0);
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_LT(r.time_s, 300.0) << "it must not keep trying the gap";
+  for (const Vec2& g : r.goal_points) EXPECT_LT(g.x(), 2.9) << "no goal is ever issued behind the gap";
+}
+
+TEST(FailureModes, FreeSpaceTouchingTheMapEdgeIsNotAFrontier) {
+  // No outer wall on the right: free cells reach the image edge. Outside the image is solid
+  // (treat_unknown_as_solid), so nothing is unknown there and no goal may lie off the map.
+  const OccupancyGrid world = make_world(4.0, 3.0, {{0, 0, 4.0, 0.15}, {0, 2.85, 4.0, 3.0}, {0, 0, 0.15, 3.0}}, 0.0);
+  ExplorationTrial trial(world, fast_config(), {1.0, 1.5, 0.0}, 1);
+  const TrialResult& r = trial.run();
+  EXPECT_TRUE(r.completed);
+  EXPECT_GE(r.exploration_rate, 97.0);
+  for (const Vec2& g : r.goal_points) EXPECT_TRUE(world.geometry.contains(g));
+}
+
+TEST(FailureModes, GoalsNeverInsideObstaclesEvenWhenCentroidsAre) {
+  // A pillar in the middle of a room: curved frontiers around it have centroids inside it, yet
+  // every goal issued lies on a cell the robot centre may occupy in the final map.
+  const OccupancyGrid world = make_world(6.0, 6.0, {{2.4, 2.4, 3.6, 3.6}});
+  ExplorationTrial trial(world, fast_config(), {0.8, 0.8, 0.0}, 3);
+  const TrialResult& r = trial.run();
+  EXPECT_TRUE(r.completed);
+  EXPECT_GE(r.exploration_rate, 97.0);
+  for (const Vec2& g : r.goal_points) {
+    EXPECT_FALSE(world.is_occupied(world.geometry.cell_of(g))) << g.transpose();
+    EXPECT_FALSE(g.x() > 2.35 && g.x() < 3.65 && g.y() > 2.35 && g.y() < 3.65) << g.transpose();
+  }
+}
+
+TEST(FailureModes, FirstGoalIsNotTheRobotsOwnPosition) {
+  const OccupancyGrid world = make_world(8.0, 8.0, {});
+  ExplorationTrial trial(world, fast_config(), {4.0, 4.0, 0.0}, 1);
+  while (!trial.goal() && trial.tick()) {
+  }
+  ASSERT_TRUE(trial.goal());
+  EXPECT_GT((*trial.goal() - Vec2(4.0, 4.0)).norm(), 0.5);
+}
+
+TEST(FailureModes, VanishingGoalsAreNotBlacklisted) {
+  // A long open corridor: the frontier ahead moves with the robot, its goal point with it, and
+  // the last one vanishes (the end wall comes into view) while the robot is still metres away; its
+  // goal point even ends up in the wall's inflated band. None of that is a failure: nothing may be
+  // blacklisted.
+  const OccupancyGrid world = make_world(14.0, 2.0, {});
+  ExplorationTrial trial(world, fast_config(), {1.0, 1.0, 0.0}, 1);
+  const TrialResult& r = trial.run();
+  EXPECT_TRUE(r.completed);
+  EXPECT_GE(r.exploration_rate, 97.0);
+  EXPECT_EQ(r.blacklisted, 0);
+  ASSERT_FALSE(r.goal_points.empty());
+  EXPECT_GT((r.trajectory.back() - r.goal_points.back()).norm(), 1.0) << "the last goal vanished before arrival";
+}
+
+TEST(FailureModes, NoOscillationBetweenTwoFrontiers) {
+  // Symmetric corridors left and right of the start: the loop must commit to one side, so the
+  // number of goals stays small and no two consecutive goals alternate back and forth.
+  const OccupancyGrid world = make_world(16.0, 2.0, {});
+  ExplorationTrial trial(world, fast_config(), {8.0, 1.0, 0.0}, 1);
+  const TrialResult& r = trial.run();
+  EXPECT_TRUE(r.completed);
+  EXPECT_GE(r.exploration_rate, 97.0);
+  const auto& g = r.goal_points;
+  int flips = 0;
+  for (std::size_t i = 2; i < g.size(); ++i)
+    if ((g[i] - g[i - 2]).norm() < 0.5 && (g[i] - g[i - 1]).norm() > 3.0) ++flips;
+  EXPECT_EQ(flips, 0);
+  EXPECT_LT(r.goals, 15);
+}
+
+// A controller that never moves: the robot is stuck wherever it goes.
+class StuckController final : public Controller {
+ public:
+  std::string name() const override { return "stuck"; }
+  void set_path(const Path&) override {}
+  ControlOutput compute(const ControlInput&) override { return {}; }
+  void reset() override {}
+};
+
+TEST(FailureModes, StuckRobotRecoversThenBlacklistsThenEnds) {
+  const OccupancyGrid world = two_rooms();
+  ExplorationConfig config = fast_config();
+  ExplorationTrial trial(world, config, {1.0, 2.0, 0.0}, 1, std::make_unique<StuckController>());
+  const TrialResult& r = trial.run();
+  EXPECT_GE(r.recoveries, 1) << "the progress monitor triggers recoveries";
+  EXPECT_GE(r.blacklisted, 1) << "then the stalled goal is given up";
+  EXPECT_TRUE(r.completed) << "and the run ends instead of waiting for the time limit: " << r.end_reason;
+  EXPECT_LT(r.exploration_rate, 97.0) << "(it could not explore the second room)";
+}
+
+}  // namespace
+}  // namespace fhdrl
