@@ -9,19 +9,21 @@ set(FHDRL_TEST_EXTRA_LIBS_sim fhdrl::io)
 set(FHDRL_TEST_EXTRA_LIBS_planning fhdrl::io)
 set(FHDRL_TEST_EXTRA_LIBS_control fhdrl::io)
 
+# Path defaults compiled into every suite (tests/test_environment.cpp); the environment overrides them.
+set(FHDRL_TEST_PATHS
+  FHDRL_DEFAULT_SHARED_MAPS="${PROJECT_SOURCE_DIR}/../shared/maps"
+  FHDRL_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+  FHDRL_DEFAULT_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
+  FHDRL_DEFAULT_BIN_DIR="${PROJECT_BINARY_DIR}")
 # One GoogleTest executable per module: tests/<module>/*.cpp -> fhdrl_<module>_tests.
-set(FHDRL_TEST_ENV
-  "FHDRL_SHARED_MAPS=${PROJECT_SOURCE_DIR}/../shared/maps"
-  "FHDRL_DATA_DIR=${PROJECT_SOURCE_DIR}/data"
-  "FHDRL_TEST_DATA=${PROJECT_SOURCE_DIR}/tests/data"
-  "FHDRL_BIN_DIR=${PROJECT_BINARY_DIR}")
 foreach(module core io frontier scoring mapping sim nn planning control viz exploration apps)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
   if(NOT test_sources)
     continue()
   endif()
   set(target fhdrl_${module}_tests)
-  add_executable(${target} ${test_sources})
+  add_executable(${target} ${test_sources} ${CMAKE_CURRENT_SOURCE_DIR}/test_environment.cpp)
+  target_compile_definitions(${target} PRIVATE ${FHDRL_TEST_PATHS})
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   # Each suite links only its own module (and what that module pulls in), so one module's
   # half-written code never blocks another module's tests. Cross-module suites link the umbrella.
@@ -32,7 +34,7 @@ foreach(module core io frontier scoring mapping sim nn planning control viz expl
   endif()
   target_link_libraries(${target} PRIVATE ${under_test} ${FHDRL_TEST_EXTRA_LIBS_${module}}
                                           GTest::gtest GTest::gtest_main fhdrl_warnings nlohmann_json::nlohmann_json)
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${FHDRL_TEST_ENV}" TIMEOUT 900)
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endforeach()
 if(TARGET fhdrl_apps_tests AND FHDRL_BUILD_APPS)
   # app tests call the executables

@@ -1,0 +1,90 @@
+#pragma once
+/// Configuration of the simulated world: robot, lidar, dynamic obstacles, odometry noise.
+/// Defaults are the Turtlebot3 waffle_pi with its LDS-01 lidar (REFERENCE.md).
+namespace fhdrl {
+
+/// Turtlebot3 waffle_pi body and drive limits (limits from its Nav2 parameters).
+struct RobotConfig {
+  double length = 0.281;          ///< metres, along the robot x axis
+  double width = 0.306;           ///< metres, along the robot y axis
+  /// Collide as the circumscribed disc instead of the box: rotation in place can then never
+  /// wedge the robot, at the price of a slightly fatter body.
+  bool disc_footprint = false;
+  double mass = 1.8;              ///< kg (waffle_pi), only matters when pushed by obstacles
+  double max_v = 0.26;            ///< m/s
+  double max_omega = 1.82;        ///< rad/s
+  double max_accel_v = 2.5;       ///< m/s^2
+  double max_accel_omega = 3.2;   ///< rad/s^2
+
+  /// Radius of the disc that holds the footprint, metres.
+  double circumscribed_radius() const;
+  /// Throws ParameterError naming the field and value.
+  void validate() const;
+};
+
+/// LDS-01 style 2D lidar, mounted at the robot centre unless mount_x says otherwise.
+struct LidarConfig {
+  int beams = 360;                ///< beams over a full turn, beam 0 along the robot x axis
+  double range_min = 0.12;        ///< metres; closer returns read +inf
+  double range_max = 3.5;         ///< metres; no return within it reads +inf
+  double rate_hz = 5.0;           ///< scans per simulated second
+  double noise_stddev = 0.0;      ///< metres, Gaussian added to every hit
+  double dropout = 0.0;           ///< probability that a beam reads +inf
+  double mount_x = 0.0;           ///< metres ahead of the robot centre, robot frame
+  /// Cast beams through Box2D's broadphase (b2World::RayCast) instead of the exact grid walk over
+  /// the static cells plus a direct test against each obstacle. Both give the same ranges; the
+  /// grid walk is faster on large maps (see BM_Scan360).
+  bool use_broadphase = false;
+
+  /// Throws ParameterError naming the field and value.
+  void validate() const;
+};
+
+/// Kinematic obstacles that move by a seeded rule, seen by the lidar and colliding with the robot.
+struct DynamicObstaclesConfig {
+  enum class Shape { Box, Cylinder };
+  /// Patrol: back and forth between the start and a random free waypoint in line of sight.
+  /// Bounce: constant speed in a random direction, reflected when the next step would hit a wall
+  /// or another obstacle, and away from the robot on contact with it.
+  enum class Motion { Patrol, Bounce };
+
+  int count = 0;
+  Shape shape = Shape::Cylinder;
+  double size = 0.3;                ///< metres: box side or cylinder diameter
+  double speed = 0.2;               ///< m/s
+  Motion motion = Motion::Bounce;
+  double min_start_distance = 1.0;  ///< metres between the robot start and any obstacle centre
+
+  /// Throws ParameterError naming the field and value.
+  void validate() const;
+};
+
+/// Odometry drift, a random walk: each step's travelled distance ds and turned angle dθ get
+/// Gaussian errors with variance translation_stddev²·|ds| and rotation_stddev²·|dθ|, so after 1 m
+/// (1 rad) the error stddev is translation_stddev m (rotation_stddev rad) whatever the step rate.
+struct OdometryNoiseConfig {
+  bool enabled = false;
+  double translation_stddev = 0.02;  ///< metres per sqrt(metre travelled)
+  double rotation_stddev = 0.02;     ///< radians per sqrt(radian turned)
+
+  /// Throws ParameterError naming the field and value.
+  void validate() const;
+};
+
+struct SimConfig {
+  double physics_hz = 100.0;         ///< fixed physics steps per simulated second
+  int velocity_iterations = 4;       ///< Box2D solver iterations (few bodies, few are enough)
+  int position_iterations = 2;
+  /// Unknown cells and everything outside the image block the robot and the lidar; SLAM maps
+  /// are closed only this way.
+  bool treat_unknown_as_solid = true;
+  RobotConfig robot;
+  LidarConfig lidar;
+  DynamicObstaclesConfig obstacles;
+  OdometryNoiseConfig odometry;
+
+  /// Validates every member; throws ParameterError naming the field and value.
+  void validate() const;
+};
+
+}  // namespace fhdrl

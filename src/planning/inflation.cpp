@@ -1,0 +1,113 @@
+#include <fhdrl/core/error.hpp>
+#include <fhdrl/planning/inflation.hpp>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+
+namespace fhdrl {
+
+void InflationConfig::validate() const {
+  require(std::isfinite(inscribed_radius) && inscribed_radius >= 0.0, "InflationConfig.inscribed_radius",
+          ">= 0 metres (finite)", inscribed_radius);
+  require(std::isfinite(inflation_radius) && inflation_radius >= 0.0, "InflationConfig.inflation_radius",
+          ">= 0 metres (finite)", inflation_radius);
+  require(inflation_radius >= inscribed_radius, "InflationConfig.inflation_radius",
+          ">= inscribed_radius (Nav2 warns: the robot would touch obstacles)", inflation_radius);
+  require(std::isfinite(cost_scaling_factor) && cost_scaling_factor >= 0.0, "InflationConfig.cost_scaling_factor",
+          ">= 0 per metre (finite)", cost_scaling_factor);
+}
+
+std::uint8_t CostmapInflater::cost_at_distance(double distance_cells, double resolution,
+                                               const InflationConfig& config) {
+  if (distance_cells == 0.0) return Costmap::kLethal;
+  const double metres = distance_cells * resolution;
+  if (metres <= config.inscribed_radius) return Costmap::kInscribed;
+  const double factor = std::exp(-config.cost_scaling_factor * (metres - config.inscribed_radius));
+  return static_cast<std::uint8_t>((Costmap::kInscribed - 1) * factor);
+}
+
+CostmapInflater::CostmapInflater(const InflationConfig& config) : config_(config) { config_.validate(); }
+
+void CostmapInflater::prepare_costs(double resolution) {
+  if (resolution == table_resolution_) return;
+  table_resolution_ = resolution;
+  cell_radius_ = static_cast<int>(std::max(0.0, std::ceil(config_.inflation_radius / resolution)));
+  // Distances between cell centres are square roots of integers, so a table over the squared
+  // distance gives each cell Nav2's exact cost without an exp per cell.
+  const std::size_t max_squared = static_cast<std::size_t>(cell_radius_) * cell_radius_;
+  cost_by_squared_.resize(max_squared + 1);
+  for (std::size_t d2 = 0; d2 <= max_squared; ++d2)
+    cost_by_squared_[d2] = cost_at_distance(std::sqrt(static_cast<double>(d2)), resolution, config_);
+}
+
+void CostmapInflater::inflate(const OccupancyGrid& grid, Costmap& out) {
+  const GridGeometry& g = grid.geometry;
+  require(g.resolution > 0.0, "grid.geometry.resolution", "positive metres per cell", g.resolution);
+  require(grid.data.size() == g.size(), "grid.data", "of size width*height, size",
+          static_cast<double>(grid.data.size()));
+  out.geometry = g;
+  out.data.resize(g.size());
+  mask_.resize(g.size());
+  bool any_lethal = false;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    switch (OccupancyGrid::classify(grid.data[i])) {
+      case CellState::Occupied:
+        out.data[i] = Costmap::kLethal;
+        mask_[i] = 0;
+        any_lethal = true;
+        break;
+      case CellState::Unknown:
+        out.data[i] = Costmap::kNoInformation;
+        mask_[i] = 1;
+        break;
+      case CellState::Free:
+        out.data[i] = Costmap::kFreeSpace;
+        mask_[i] = 1;
+        break;
+    }
+  }
+  if (!any_lethal || g.size() == 0) return;
+
+  prepare_costs(g.resolution);
+  if (cell_radius_ == 0) return;  // Nav2 skips inflation entirely when the radius rounds to 0 cells
+  distance_.resize(g.size());
+  const cv::Mat mask(g.height, g.width, CV_8U, mask_.data());
+  cv::Mat distance(g.height, g.width, CV_32F, distance_.data());
+  cv::distanceTransform(mask, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  // distanceTransform reallocates when the output does not fit; it must have written our buffer.
+  assert(distance.data == reinterpret_cast<uchar*>(distance_.data()));
+
+  const double cutoff = static_cast<double>(cell_radius_);
+  const std::size_t max_squared = cost_by_squared_.size() - 1;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    const double d = distance_[i];
+    if (d > cutoff + 0.5) continue;
+    // The float distance is sqrt(integer) to ~1e-7; rounding its square recovers the integer.
+    const auto d2 = static_cast<std::size_t>(std::lround(d * d));
+    if (d2 > max_squared) continue;
+    const std::uint8_t cost = cost_by_squared_[d2];
+    std::uint8_t& cell = out.data[i];
+    if (cell == Costmap::kNoInformation) {
+      const bool take = config_.inflate_unknown ? cost > Costmap::kFreeSpace : cost >= Costmap::kInscribed;
+      if (take) cell = cost;
+    } else {
+      cell = std::max(cell, cost);
+    }
+  }
+}
+
+Costmap inflate(const OccupancyGrid& grid, const InflationConfig& config) {
+  Costmap out;
+  inflate(grid, config, out);
+  return out;
+}
+
+void inflate(const OccupancyGrid& grid, const InflationConfig& config, Costmap& out) {
+  CostmapInflater(config).inflate(grid, out);
+}
+
+}  // namespace fhdrl

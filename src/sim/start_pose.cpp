@@ -1,0 +1,169 @@
+#include <fhdrl/core/error.hpp>
+#include <fhdrl/sim/start_pose.hpp>
+#include <fhdrl/sim/static_geometry.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace fhdrl {
+namespace {
+
+const char* state_name(CellState s) {
+  switch (s) {
+    case CellState::Free: return "free";
+    case CellState::Occupied: return "occupied";
+    case CellState::Unknown: return "unknown";
+  }
+  return "?";
+}
+
+// Distance from a point to the closed square [lo, lo + 1] along one axis, in cells.
+double axis_gap(double p, double lo) { return std::max({0.0, lo - p, p - (lo + 1.0)}); }
+
+}  // namespace
+
+std::optional<std::string> pose_conflict(const OccupancyGrid& grid, const Pose2& pose, const RobotConfig& robot,
+                                         double clearance_m, bool unknown_as_solid) {
+  const GridGeometry& g = grid.geometry;
+  const double radius = robot.circumscribed_radius() + clearance_m;
+  const double rho = radius / g.resolution;
+  const double px = (pose.x - g.origin.x()) / g.resolution;
+  const double py = (pose.y - g.origin.y()) / g.resolution;
+  if (!std::isfinite(px) || !std::isfinite(py)) return std::string("pose is not finite");
+  const int x0 = static_cast<int>(std::floor(px - rho)), x1 = static_cast<int>(std::floor(px + rho));
+  const int y0 = static_cast<int>(std::floor(py - rho)), y1 = static_cast<int>(std::floor(py + rho));
+  // The centre's own cell first: "inside a wall" says more than "too close to one".
+  const Cell centre{static_cast<int>(std::floor(px)), static_cast<int>(std::floor(py))};
+  if (g.contains(centre) && is_solid_cell(grid, centre, unknown_as_solid)) {
+    std::ostringstream why;
+    why << "centre lies in " << state_name(grid.state(centre)) << " cell (" << centre.x << ", " << centre.y << ")";
+    return why.str();
+  }
+  for (int y = y0; y <= y1; ++y) {
+    for (int x = x0; x <= x1; ++x) {
+      const double gx = axis_gap(px, x), gy = axis_gap(py, y);
+      if (gx * gx + gy * gy >= rho * rho) continue;
+      std::ostringstream why;
+      const Cell c{x, y};
+      if (!g.contains(c)) {
+        if (!unknown_as_solid) continue;
+        why << "footprint disc of radius " << radius << " m reaches outside the map at cell (" << x << ", " << y
+            << ")";
+        return why.str();
+      }
+      if (!is_solid_cell(grid, c, unknown_as_solid)) continue;
+      why << "footprint disc of radius " << radius << " m touches " << state_name(grid.state(c)) << " cell (" << x
+          << ", " << y << ")";
+      return why.str();
+    }
+  }
+  return std::nullopt;
+}
+
+bool pose_is_free(const OccupancyGrid& grid, const Pose2& pose, const RobotConfig& robot, double clearance_m,
+                  bool unknown_as_solid) {
+  return !pose_conflict(grid, pose, robot, clearance_m, unknown_as_solid).has_value();
+}
+
+void footprint_free_mask(const OccupancyGrid& grid, double radius_m, bool unknown_as_solid,
+                         std::vector<std::uint8_t>& mask) {
+  const int w = grid.width(), h = grid.height();
+  mask.assign(grid.geometry.size(), 0);
+  if (w == 0 || h == 0) return;
+  const double rho = radius_m / grid.geometry.resolution;
+  // half_width[k] for row offset dy = k - reach: the largest |dx| whose cell square the disc
+  // around a cell centre touches (-1: none in that row).
+  const int reach = static_cast<int>(std::ceil(rho + 0.5));
+  std::vector<int> half_width(2 * reach + 1, -1);
+  for (int dy = -reach; dy <= reach; ++dy) {
+    const double ey = std::max(0.0, std::abs(dy) - 0.5);
+    if (ey >= rho) continue;
+    const double span = std::sqrt(rho * rho - ey * ey);
+    int dx = 0;
+    while (std::max(0.0, dx + 0.5) < span) ++dx;  // square at dx+1 starts dx+0.5 from the centre
+    half_width[dy + reach] = dx;
+  }
+  // Prefix counts of solid cells per row make each (row offset, cell) test O(1).
+  std::vector<int> prefix(static_cast<std::size_t>(w + 1) * h, 0);
+  for (int y = 0; y < h; ++y) {
+    int* p = &prefix[static_cast<std::size_t>(y) * (w + 1)];
+    for (int x = 0; x < w; ++x) p[x + 1] = p[x] + (is_solid_cell(grid, {x, y}, unknown_as_solid) ? 1 : 0);
+  }
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      bool blocked = false;
+      for (int dy = -reach; dy <= reach && !blocked; ++dy) {
+        const int hw = half_width[dy + reach];
+        if (hw < 0) continue;
+        const int yy = y + dy;
+        const bool off_x = x - hw < 0 || x + hw >= w;
+        if (yy < 0 || yy >= h || off_x) {
+          if (unknown_as_solid) blocked = true;
+          if (yy < 0 || yy >= h) continue;
+        }
+        const int* p = &prefix[static_cast<std::size_t>(yy) * (w + 1)];
+        blocked = blocked || p[std::min(x + hw, w - 1) + 1] - p[std::max(x - hw, 0)] > 0;
+      }
+      mask[grid.geometry.index({x, y})] = blocked ? 0 : 1;
+    }
+  }
+}
+
+Pose2 random_start_pose(const OccupancyGrid& grid, const RobotConfig& robot, Rng& rng, double clearance_m,
+                        bool unknown_as_solid) {
+  robot.validate();
+  require(std::isfinite(clearance_m) && clearance_m >= 0.0, "clearance_m", ">= 0 metres", clearance_m);
+  const GridGeometry& g = grid.geometry;
+  std::vector<std::uint8_t> mask;
+  footprint_free_mask(grid, robot.circumscribed_radius() + clearance_m, unknown_as_solid, mask);
+
+  // 4-connected components of the eroded free space; keep the largest (first found on ties).
+  std::vector<int> label(g.size(), -1);
+  std::vector<std::size_t> stack;
+  int best_label = -1;
+  std::size_t best_size = 0;
+  int next_label = 0;
+  for (std::size_t seed = 0; seed < g.size(); ++seed) {
+    if (!mask[seed] || label[seed] >= 0) continue;
+    std::size_t size = 0;
+    stack.assign(1, seed);
+    label[seed] = next_label;
+    while (!stack.empty()) {
+      const Cell c = g.cell(stack.back());
+      stack.pop_back();
+      ++size;
+      const Cell around[4] = {{c.x + 1, c.y}, {c.x - 1, c.y}, {c.x, c.y + 1}, {c.x, c.y - 1}};
+      for (const Cell n : around) {
+        if (!g.contains(n)) continue;
+        const std::size_t i = g.index(n);
+        if (mask[i] && label[i] < 0) {
+          label[i] = next_label;
+          stack.push_back(i);
+        }
+      }
+    }
+    if (size > best_size) {
+      best_size = size;
+      best_label = next_label;
+    }
+    ++next_label;
+  }
+  if (best_label < 0) {
+    std::ostringstream os;
+    os << "random_start_pose: no cell fits a footprint disc of radius " << robot.circumscribed_radius() + clearance_m
+       << " m in the " << g.width << "x" << g.height << " map";
+    throw Error(os.str());
+  }
+  std::uint64_t k = rng.uniform_int(best_size);
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    if (label[i] != best_label) continue;
+    if (k-- == 0) {
+      const Vec2 p = g.center(g.cell(i));
+      return {p.x(), p.y(), rng.uniform(-M_PI, M_PI)};
+    }
+  }
+  throw Error("random_start_pose: internal sampling error");  // unreachable: k < best_size
+}
+
+}  // namespace fhdrl

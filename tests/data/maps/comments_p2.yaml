@@ -1,0 +1,7 @@
+image: comments_p2.pgm
+mode: trinary
+resolution: 0.1
+origin: [-1.0, 2.5, 0.0]
+negate: 0
+occupied_thresh: 0.65
+free_thresh: 0.196

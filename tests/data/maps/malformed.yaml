@@ -1,0 +1,3 @@
+image: comments_p2.pgm
+resolution: [0.05
+origin: {0.0, 0.0

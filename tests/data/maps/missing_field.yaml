@@ -1,0 +1,5 @@
+image: comments_p2.pgm
+resolution: 0.05
+origin: [0.0, 0.0, 0.0]
+negate: 0
+free_thresh: 0.196

@@ -1,0 +1,182 @@
+#include "sim/sim_test_util.hpp"
+
+#include <fhdrl/sim/simulation.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace fhdrl {
+namespace {
+
+// Range from (px, py) along angle a to the inside faces of the box [lo, hi], metres.
+double box_range(double px, double py, double a, Vec2 lo, Vec2 hi) {
+  const double c = std::cos(a), s = std::sin(a);
+  double t = std::numeric_limits<double>::infinity();
+  if (c > 1e-12) t = std::min(t, (hi.x() - px) / c);
+  if (c < -1e-12) t = std::min(t, (lo.x() - px) / c);
+  if (s > 1e-12) t = std::min(t, (hi.y() - py) / s);
+  if (s < -1e-12) t = std::min(t, (lo.y() - py) / s);
+  return t;
+}
+
+class LidarPaths : public ::testing::TestWithParam<bool> {};
+
+TEST_P(LidarPaths, RangesMatchTheRoomGeometry) {
+  // 2.0 x 1.5 m grid with one-cell walls: the wall faces are at 0.05 and 1.95 (x), 0.05 and 1.45 (y).
+  const OccupancyGrid grid = test::room(40, 30);
+  SimConfig cfg;
+  cfg.lidar.use_broadphase = GetParam();
+  const Pose2 start{0.83, 0.61, 0.3};
+  Simulation sim(grid, cfg, start, 1);
+  const LaserScan& scan = sim.cast_scan();
+  ASSERT_EQ(scan.size(), 360u);
+  EXPECT_EQ(scan.angle_min, 0.0);
+  EXPECT_NEAR(scan.angle_increment, 2.0 * M_PI / 360.0, 1e-15);
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    const double expected = box_range(start.x, start.y, start.yaw + scan.angle(i), {0.05, 0.05}, {1.95, 1.45});
+    ASSERT_TRUE(LaserScan::is_hit(scan.ranges[i])) << "beam " << i;
+    EXPECT_NEAR(scan.ranges[i], expected, 1e-3) << "beam " << i;
+  }
+  // The periodic scan at t = 0 is the same scan (no noise configured).
+  EXPECT_TRUE(sim.scan_ready());
+  EXPECT_EQ(sim.last_scan().ranges, scan.ranges);
+}
+
+TEST_P(LidarPaths, BeyondRangeMaxAndBelowRangeMinReadInfinity) {
+  // A 10 m room: from its centre every wall is 4.95 m away, beyond the 3.5 m range.
+  const OccupancyGrid big = test::room(200, 200);
+  SimConfig cfg;
+  cfg.lidar.use_broadphase = GetParam();
+  Simulation far(big, cfg, {5.0, 5.0, 0.0}, 1);
+  for (float r : far.cast_scan().ranges) EXPECT_EQ(r, LaserScan::kNoHit);
+
+  // 0.3 m from the left wall with range_min 0.5: beams that would read < 0.5 read +inf instead.
+  const OccupancyGrid grid = test::room(40, 30);
+  cfg.lidar.range_min = 0.5;
+  const Pose2 start{0.35, 0.75, 0.0};
+  Simulation near(grid, cfg, start, 1);
+  const LaserScan& scan = near.cast_scan();
+  int short_beams = 0;
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    const double expected = box_range(start.x, start.y, scan.angle(i), {0.05, 0.05}, {1.95, 1.45});
+    if (expected < 0.5 - 1e-3) {
+      ++short_beams;
+      EXPECT_EQ(scan.ranges[i], LaserScan::kNoHit) << "beam " << i;
+    } else if (expected > 0.5 + 1e-3) {
+      EXPECT_NEAR(scan.ranges[i], expected, 1e-3) << "beam " << i;
+    }
+  }
+  EXPECT_GT(short_beams, 40);  // the left wall within 0.5 m spans about +-53 degrees
+}
+
+TEST_P(LidarPaths, BeamsNeverHitTheRobotItself) {
+  const OccupancyGrid grid = test::room(100, 100);
+  for (bool disc : {false, true}) {
+    SimConfig cfg;
+    cfg.lidar.use_broadphase = GetParam();
+    cfg.lidar.range_min = 0.0;
+    cfg.lidar.mount_x = -0.064;  // the waffle_pi's LDS sits behind the centre, inside the body
+    cfg.robot.disc_footprint = disc;
+    Simulation sim(grid, cfg, {2.5, 2.5, 0.7}, 1);
+    for (float r : sim.cast_scan().ranges) EXPECT_GT(r, 2.0f);  // nearest wall face is 2.45 m off
+  }
+}
+
+TEST_P(LidarPaths, DynamicObstacleShortensTheBeamsTowardIt) {
+  const OccupancyGrid grid = test::room(80, 80);  // 4 x 4 m
+  for (auto shape : {DynamicObstaclesConfig::Shape::Cylinder, DynamicObstaclesConfig::Shape::Box}) {
+    SimConfig cfg;
+    cfg.lidar.use_broadphase = GetParam();
+    cfg.obstacles.count = 1;
+    cfg.obstacles.speed = 0.0;
+    cfg.obstacles.shape = shape;
+    const Pose2 start{2.0, 2.0, 0.0};
+    Simulation sim(grid, cfg, start, 11);
+    const Pose2 ob = sim.dynamic_obstacle_poses().at(0);
+    const Vec2 rel = ob.position() - start.position();
+    const double d = rel.norm();
+    ASSERT_GE(d, 1.0);
+    const double bearing = std::atan2(rel.y(), rel.x());
+    const int beam = static_cast<int>(std::lround(bearing / (2.0 * M_PI / 360.0)) + 360) % 360;
+    const LaserScan& scan = sim.cast_scan();
+    const double wall = box_range(start.x, start.y, scan.angle(beam), {0.05, 0.05}, {3.95, 3.95});
+    // The beam within half a degree of the centre meets the near face: d - r for the cylinder,
+    // between d - s/2 and d - s/2*sqrt(2) for the axis-aligned box.
+    const double half = 0.5 * cfg.obstacles.size;
+    const double lo = shape == DynamicObstaclesConfig::Shape::Box ? d - half * std::sqrt(2.0) : d - half - 1e-3;
+    EXPECT_LT(scan.ranges[beam], wall - 0.1);
+    EXPECT_GE(scan.ranges[beam], lo - 1e-2);
+    EXPECT_LE(scan.ranges[beam], d - half + 1e-2);
+    // The opposite beam still sees the wall.
+    const int back = (beam + 180) % 360;
+    EXPECT_NEAR(scan.ranges[back], box_range(start.x, start.y, scan.angle(back), {0.05, 0.05}, {3.95, 3.95}),
+                1e-3);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Sim, LidarPaths, ::testing::Values(false, true),
+                         [](const auto& info) { return info.param ? "Broadphase" : "GridWalk"; });
+
+TEST(Lidar, BothPathsAgreeWithMovingObstacles) {
+  const OccupancyGrid grid = test::room(80, 80);
+  SimConfig a, b;
+  a.obstacles.count = b.obstacles.count = 4;
+  b.lidar.use_broadphase = true;
+  Simulation sa(grid, a, {2.0, 2.0, 0.0}, 5), sb(grid, b, {2.0, 2.0, 0.0}, 5);
+  for (int k = 0; k < 200; ++k) {
+    sa.step({0.0, 0.5});
+    sb.step({0.0, 0.5});
+  }
+  const LaserScan& ra = sa.cast_scan();
+  const LaserScan& rb = sb.cast_scan();
+  for (std::size_t i = 0; i < ra.size(); ++i) {
+    if (LaserScan::is_hit(ra.ranges[i]) || LaserScan::is_hit(rb.ranges[i])) {
+      EXPECT_NEAR(ra.ranges[i], rb.ranges[i], 1e-3) << i;
+    }
+  }
+}
+
+TEST(Lidar, PeriodicScansAtTheLidarRate) {
+  const OccupancyGrid grid = test::room(40, 40);
+  Simulation sim(grid, SimConfig{}, {1.0, 1.0, 0.0}, 1);
+  EXPECT_TRUE(sim.scan_ready());
+  int scans = 0;
+  for (int k = 1; k <= 100; ++k) {
+    sim.step({});
+    EXPECT_EQ(sim.scan_ready(), k % 20 == 0) << "step " << k;  // 100 Hz physics, 5 Hz lidar
+    scans += sim.scan_ready();
+  }
+  EXPECT_EQ(scans, 5);
+  EXPECT_NEAR(sim.time(), 1.0, 1e-12);
+}
+
+TEST(Lidar, NoiseAndDropout) {
+  const OccupancyGrid grid = test::room(40, 30);
+  SimConfig cfg;
+  cfg.lidar.noise_stddev = 0.01;
+  cfg.lidar.dropout = 0.25;
+  const Pose2 start{0.83, 0.61, 0.3};
+  Simulation sim(grid, cfg, start, 1);
+  int dropped = 0;
+  double sum_sq = 0.0;
+  int hits = 0;
+  for (int rep = 0; rep < 10; ++rep) {
+    const LaserScan& scan = sim.cast_scan();
+    for (std::size_t i = 0; i < scan.size(); ++i) {
+      if (!LaserScan::is_hit(scan.ranges[i])) {
+        ++dropped;
+        continue;
+      }
+      const double e = scan.ranges[i] - box_range(start.x, start.y, start.yaw + scan.angle(i), {0.05, 0.05}, {1.95, 1.45});
+      sum_sq += e * e;
+      ++hits;
+    }
+  }
+  EXPECT_NEAR(dropped / 3600.0, 0.25, 0.03);
+  EXPECT_NEAR(std::sqrt(sum_sq / hits), 0.01, 0.001);
+}
+
+}  // namespace
+}  // namespace fhdrl
