@@ -63,6 +63,7 @@ struct ExplorationTrial::Impl {
   std::vector<Frontier> frontiers;   // last detection, all of them
   std::vector<Frontier> candidates;  // reachable, not blacklisted
   bool map_dirty = true;
+  CellRect map_changed;  // cells the mapper changed since the costmap was refreshed
   bool force_select = true;
   bool goal_reached = false;
   double next_map_update = 0.0;
@@ -84,7 +85,7 @@ struct ExplorationTrial::Impl {
         sim(truth, config.sim, start, seed),
         mapper(make_mapper(config.mapper, truth.geometry, config.mapping)),
         inflater(config.inflation),
-        costmap(truth.geometry),
+        costmap(truth.geometry),  // all unknown, as the mapper starts
         detector(config.frontier),
         selector(make_selector(config.selector, config.heuristic)),
         planner(config.planner),
@@ -100,12 +101,14 @@ struct ExplorationTrial::Impl {
 
   void integrate_scan() {
     mapper->integrate(sim.last_scan(), sim.sensor_pose());
+    map_changed = map_changed.united(mapper->last_changed());
     map_dirty = true;
   }
 
   void refresh_costmap() {
     if (!map_dirty) return;
-    inflater.inflate(mapper->grid(), costmap);
+    inflater.inflate_region(mapper->grid(), map_changed, costmap);
+    map_changed = {};
     map_dirty = false;
   }
 

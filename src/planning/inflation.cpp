@@ -51,51 +51,79 @@ void CostmapInflater::inflate(const OccupancyGrid& grid, Costmap& out) {
           static_cast<double>(grid.data.size()));
   out.geometry = g;
   out.data.resize(g.size());
-  mask_.resize(g.size());
+  prepare_costs(g.resolution);
+  recompute(grid, g.bounds(), out);
+}
+
+void CostmapInflater::inflate_region(const OccupancyGrid& grid, const CellRect& changed, Costmap& out) {
+  const GridGeometry& g = grid.geometry;
+  if (!(out.geometry == g) || out.data.size() != g.size() || grid.data.size() != g.size()) {
+    inflate(grid, out);
+    return;
+  }
+  prepare_costs(g.resolution);
+  // A changed cell moves costs at most cell_radius_ away from it.
+  recompute(grid, changed.inflated(cell_radius_).clipped(g.bounds()), out);
+}
+
+void CostmapInflater::recompute(const OccupancyGrid& grid, const CellRect& write, Costmap& out) {
+  if (write.empty()) return;
+  const GridGeometry& g = grid.geometry;
+  // Costs inside `write` depend only on obstacles within cell_radius_ of it.
+  const CellRect read = write.inflated(cell_radius_).clipped(g.bounds());
+  const int w = read.x1 - read.x0;
+  const int h = read.y1 - read.y0;
+  mask_.resize(static_cast<std::size_t>(w) * h);
   bool any_lethal = false;
-  for (std::size_t i = 0; i < g.size(); ++i) {
-    switch (OccupancyGrid::classify(grid.data[i])) {
-      case CellState::Occupied:
-        out.data[i] = Costmap::kLethal;
-        mask_[i] = 0;
-        any_lethal = true;
-        break;
-      case CellState::Unknown:
-        out.data[i] = Costmap::kNoInformation;
-        mask_[i] = 1;
-        break;
-      case CellState::Free:
-        out.data[i] = Costmap::kFreeSpace;
-        mask_[i] = 1;
-        break;
+  for (int y = read.y0; y < read.y1; ++y) {
+    const std::int8_t* src = grid.data.data() + g.index({read.x0, y});
+    std::uint8_t* mask = mask_.data() + static_cast<std::size_t>(y - read.y0) * w;
+    for (int x = 0; x < w; ++x) {
+      const bool lethal = OccupancyGrid::classify(src[x]) == CellState::Occupied;
+      mask[x] = lethal ? 0 : 1;
+      any_lethal |= lethal;
     }
   }
-  if (!any_lethal || g.size() == 0) return;
+  // Static layer: occupied -> lethal, unknown -> no information, free -> free.
+  for (int y = write.y0; y < write.y1; ++y) {
+    const std::int8_t* src = grid.data.data() + g.index({write.x0, y});
+    std::uint8_t* dst = out.data.data() + g.index({write.x0, y});
+    for (int x = 0; x < write.x1 - write.x0; ++x) {
+      switch (OccupancyGrid::classify(src[x])) {
+        case CellState::Occupied: dst[x] = Costmap::kLethal; break;
+        case CellState::Unknown: dst[x] = Costmap::kNoInformation; break;
+        case CellState::Free: dst[x] = Costmap::kFreeSpace; break;
+      }
+    }
+  }
+  if (!any_lethal || cell_radius_ == 0) return;  // Nav2 skips inflation when the radius rounds to 0 cells
 
-  prepare_costs(g.resolution);
-  if (cell_radius_ == 0) return;  // Nav2 skips inflation entirely when the radius rounds to 0 cells
-  distance_.resize(g.size());
-  const cv::Mat mask(g.height, g.width, CV_8U, mask_.data());
-  cv::Mat distance(g.height, g.width, CV_32F, distance_.data());
+  distance_.resize(mask_.size());
+  const cv::Mat mask(h, w, CV_8U, mask_.data());
+  cv::Mat distance(h, w, CV_32F, distance_.data());
   cv::distanceTransform(mask, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
   // distanceTransform reallocates when the output does not fit; it must have written our buffer.
   assert(distance.data == reinterpret_cast<uchar*>(distance_.data()));
 
   const double cutoff = static_cast<double>(cell_radius_);
   const std::size_t max_squared = cost_by_squared_.size() - 1;
-  for (std::size_t i = 0; i < g.size(); ++i) {
-    const double d = distance_[i];
-    if (d > cutoff + 0.5) continue;
-    // The float distance is sqrt(integer) to ~1e-7; rounding its square recovers the integer.
-    const auto d2 = static_cast<std::size_t>(std::lround(d * d));
-    if (d2 > max_squared) continue;
-    const std::uint8_t cost = cost_by_squared_[d2];
-    std::uint8_t& cell = out.data[i];
-    if (cell == Costmap::kNoInformation) {
-      const bool take = config_.inflate_unknown ? cost > Costmap::kFreeSpace : cost >= Costmap::kInscribed;
-      if (take) cell = cost;
-    } else {
-      cell = std::max(cell, cost);
+  for (int y = write.y0; y < write.y1; ++y) {
+    const float* dist = distance_.data() + static_cast<std::size_t>(y - read.y0) * w + (write.x0 - read.x0);
+    std::uint8_t* dst = out.data.data() + g.index({write.x0, y});
+    for (int x = 0; x < write.x1 - write.x0; ++x) {
+      const double d = dist[x];
+      if (d > cutoff + 0.5) continue;
+      // The float distance is sqrt(integer) to ~1e-7; rounding its square recovers the integer.
+      const auto d2 = static_cast<std::size_t>(std::lround(d * d));
+      if (d2 > max_squared) continue;
+      const std::uint8_t cost = cost_by_squared_[d2];
+      std::uint8_t& cell = dst[x];
+      if (cell == Costmap::kNoInformation) {
+        const bool take = config_.inflate_unknown ? cost > Costmap::kFreeSpace : cost >= Costmap::kInscribed;
+        if (take) cell = cost;
+      } else {
+        cell = std::max(cell, cost);
+      }
     }
   }
 }

@@ -228,3 +228,36 @@ TEST(InflationSharedMap, MatchesBruteForceOnACrop) {
 
 }  // namespace
 }  // namespace fhdrl
+
+namespace fhdrl {
+namespace {
+
+// The exploration loop refreshes only around what the mapper changed; the result must be the
+// costmap a full inflation of the new grid gives, cell for cell.
+TEST(Inflation, RegionUpdateEqualsFullInflation) {
+  GridGeometry g{120, 90, 0.05, {0.0, 0.0}};
+  OccupancyGrid grid(g, OccupancyGrid::kUnknown);
+  CostmapInflater inflater(InflationConfig{});
+  Costmap incremental(g);  // all 255: the costmap of an all-unknown grid
+  std::uint64_t state = 12345;
+  auto next = [&state](int n) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<int>((state >> 33) % static_cast<std::uint64_t>(n));
+  };
+  for (int round = 0; round < 40; ++round) {
+    // Change a random rectangle to a random mix of free, occupied and unknown cells.
+    const int x0 = next(g.width), y0 = next(g.height);
+    const CellRect changed = CellRect{x0, y0, x0 + 1 + next(30), y0 + 1 + next(30)}.clipped(g.bounds());
+    for (int y = changed.y0; y < changed.y1; ++y)
+      for (int x = changed.x0; x < changed.x1; ++x) {
+        const int r = next(10);
+        grid.at({x, y}) = r < 6 ? OccupancyGrid::kFree : (r < 8 ? OccupancyGrid::kOccupied : OccupancyGrid::kUnknown);
+      }
+    inflater.inflate_region(grid, changed, incremental);
+    const Costmap full = inflate(grid, InflationConfig{});
+    ASSERT_EQ(incremental.data, full.data) << "round " << round;
+  }
+}
+
+}  // namespace
+}  // namespace fhdrl

@@ -47,6 +47,11 @@ class CostmapInflater {
   explicit CostmapInflater(const InflationConfig& config);
   /// Inflates `grid` into `out` (cells, same geometry as `grid`).
   void inflate(const OccupancyGrid& grid, Costmap& out);
+  /// Brings `out` up to date after `grid` changed only inside `changed` (cells), recomputing just
+  /// the cells within the inflation radius of it; `out` must hold this inflater's costmap of the
+  /// grid as it was before (an all-unknown grid's costmap is all 255). Equal to inflate() of the
+  /// whole grid. Falls back to inflate() when the geometries differ.
+  void inflate_region(const OccupancyGrid& grid, const CellRect& changed, Costmap& out);
   /// Nav2's cost at a distance to the nearest obstacle, in cells, for a grid of this resolution
   /// (metres/cell), ignoring the cut-off; distance 0 is lethal.
   static std::uint8_t cost_at_distance(double distance_cells, double resolution, const InflationConfig& config);
@@ -54,12 +59,14 @@ class CostmapInflater {
 
  private:
   void prepare_costs(double resolution);
+  /// Recomputes the costs of the cells in `write` from the grid around it.
+  void recompute(const OccupancyGrid& grid, const CellRect& write, Costmap& out);
 
   InflationConfig config_;
   double table_resolution_ = -1.0;
   int cell_radius_ = 0;                        // ceil(inflation_radius / resolution), cells
   std::vector<std::uint8_t> cost_by_squared_;  // index: squared cell distance, up to cell_radius_^2
-  std::vector<std::uint8_t> mask_;             // 0 at lethal cells, 1 elsewhere (image rows = grid rows)
+  std::vector<std::uint8_t> mask_;             // 0 at lethal cells, 1 elsewhere, over the read window
   std::vector<float> distance_;                // cells
 };
 
