@@ -1,0 +1,148 @@
+#pragma once
+/// Recovery behaviours run when the robot is stuck (Nav2's spin, back_up and wait), and a sequence of them.
+#include <fhdrl/control/collision_checker.hpp>
+#include <fhdrl/control/controller.hpp>
+
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace fhdrl {
+
+struct RecoveryOutput {
+  enum class Status { Running, Done, Failed };
+  Twist command;  ///< robot frame, m/s and rad/s
+  Status status = Status::Running;
+};
+
+/// A behaviour starts on the first update() after construction or reset(), from that input's pose and time.
+class RecoveryBehavior {
+ public:
+  virtual ~RecoveryBehavior();
+  /// A short stable identifier: "spin", "back_up", "wait".
+  virtual std::string name() const = 0;
+  /// Forgets progress; the next update() starts afresh.
+  virtual void reset() = 0;
+  /// One control step; the command is in the robot frame (m/s, rad/s).
+  virtual RecoveryOutput update(const ControlInput& in) = 0;
+};
+
+struct SpinConfig {
+  double angle = M_PI / 2.0;     ///< rad to turn, signed (positive CCW); Nav2's spin_dist
+  double max_angular_vel = 1.0;  ///< rad/s
+  double min_angular_vel = 0.2;  ///< rad/s, so the end is reached despite the braking profile
+  double angular_accel = 3.2;    ///< rad/s^2
+  double tolerance = 0.02;       ///< rad
+  double timeout_s = 10.0;       ///< s, then Failed
+
+  /// Throws ParameterError naming the field and the bad value.
+  void validate() const;
+};
+
+/// Turns in place by a given angle. A disc footprint sweeps nothing while turning, so no collision check.
+class Spin final : public RecoveryBehavior {
+ public:
+  /// Throws ParameterError if the config is invalid.
+  explicit Spin(const SpinConfig& config = {});
+  std::string name() const override { return "spin"; }
+  void reset() override;
+  RecoveryOutput update(const ControlInput& in) override;
+  /// Signed angle turned so far, radians.
+  double turned() const { return turned_; }
+
+ private:
+  SpinConfig config_;
+  bool started_ = false;
+  double start_time_ = 0.0;
+  double last_yaw_ = 0.0;
+  double turned_ = 0.0;
+};
+
+struct BackUpConfig {
+  double distance = 0.15;      ///< m to reverse
+  double speed = 0.05;         ///< m/s, magnitude
+  double linear_accel = 2.5;   ///< m/s^2
+  double tolerance = 0.005;    ///< m
+  double timeout_s = 10.0;     ///< s, then Failed
+  double scan_margin = 0.05;   ///< m beyond the remaining distance that the lidar must see clear behind
+  CollisionCheckConfig collision;
+
+  /// Throws ParameterError naming the field and the bad value.
+  void validate() const;
+};
+
+/// Reverses straight for a distance. Every step checks the rest of the way behind on the costmap
+/// (footprint disc) and in the scan; when either is blocked it stops and reports Failed.
+class BackUp final : public RecoveryBehavior {
+ public:
+  /// Throws ParameterError if the config is invalid.
+  explicit BackUp(const BackUpConfig& config = {});
+  std::string name() const override { return "back_up"; }
+  void reset() override;
+  RecoveryOutput update(const ControlInput& in) override;
+
+ private:
+  BackUpConfig config_;
+  CollisionChecker checker_;
+  bool started_ = false;
+  double start_time_ = 0.0;
+  Vec2 start_position_{0.0, 0.0};
+};
+
+struct WaitConfig {
+  double duration_s = 5.0;  ///< s
+
+  /// Throws ParameterError naming the field and the bad value.
+  void validate() const;
+};
+
+/// Holds still for a duration (a dynamic obstacle may move away).
+class Wait final : public RecoveryBehavior {
+ public:
+  /// Throws ParameterError if the config is invalid.
+  explicit Wait(const WaitConfig& config = {});
+  std::string name() const override { return "wait"; }
+  /// The next update() starts a new wait.
+  void reset() override { started_ = false; }
+  RecoveryOutput update(const ControlInput& in) override;
+
+ private:
+  WaitConfig config_;
+  bool started_ = false;
+  double start_time_ = 0.0;
+};
+
+/// Runs behaviours in order. A behaviour that fails is recorded and the next one starts; the
+/// sequence is Done once every behaviour has ended. It never reports Failed itself: the caller
+/// reads outcomes() (e.g. to blacklist the goal when nothing helped).
+class RecoverySequence {
+ public:
+  /// Takes ownership of the behaviours, run in the given order. Throws ParameterError on a null one.
+  explicit RecoverySequence(std::vector<std::unique_ptr<RecoveryBehavior>> behaviours);
+
+  /// Restarts from the first behaviour.
+  void reset();
+  /// One control step (robot-frame command, m/s and rad/s); status Running or Done.
+  RecoveryOutput update(const ControlInput& in);
+
+  /// Index of the behaviour now running (== size() once Done).
+  std::size_t current() const { return current_; }
+  /// Number of behaviours.
+  std::size_t size() const { return behaviours_.size(); }
+  /// Name of the running behaviour, or "" once Done.
+  std::string current_name() const;
+  /// How each finished behaviour ended, in order.
+  const std::vector<RecoveryOutput::Status>& outcomes() const { return outcomes_; }
+
+ private:
+  std::vector<std::unique_ptr<RecoveryBehavior>> behaviours_;
+  std::vector<RecoveryOutput::Status> outcomes_;
+  std::size_t current_ = 0;
+};
+
+/// The usual order: wait, then back up, then spin.
+RecoverySequence make_default_recovery(const WaitConfig& wait = {}, const BackUpConfig& back_up = {},
+                                       const SpinConfig& spin = {});
+
+}  // namespace fhdrl

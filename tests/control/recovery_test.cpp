@@ -1,0 +1,205 @@
+#include <fhdrl/control/recovery.hpp>
+#include <fhdrl/core/error.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+namespace fhdrl {
+namespace {
+
+struct RunResult {
+  RecoveryOutput::Status status = RecoveryOutput::Status::Running;
+  Pose2 pose;
+  double time = 0.0;
+  double max_abs_v = 0.0;
+  double max_v = -1e9;
+};
+
+// Unicycle at 100 Hz, behaviour called at 20 Hz, until it ends or max_time passes.
+template <class B>
+RunResult run(B& behaviour, Pose2 pose, double max_time, const Costmap* cm = nullptr, const LaserScan* scan = nullptr,
+              std::vector<std::string>* names = nullptr) {
+  RunResult r;
+  Twist cmd;
+  for (double t = 0.0; t < max_time; t += 0.05) {
+    ControlInput in;
+    in.pose = pose;
+    in.velocity = cmd;
+    in.costmap = cm;
+    in.scan = scan;
+    in.dt = 0.05;
+    in.time = t;
+    const RecoveryOutput out = behaviour.update(in);
+    r.status = out.status;
+    r.time = t;
+    if constexpr (std::is_same_v<B, RecoverySequence>) {
+      if (names && (names->empty() || names->back() != behaviour.current_name()))
+        names->push_back(behaviour.current_name());
+      if (out.status == RecoveryOutput::Status::Done) break;
+    } else {
+      if (out.status != RecoveryOutput::Status::Running) break;
+    }
+    cmd = out.command;
+    r.max_abs_v = std::max(r.max_abs_v, std::abs(cmd.v));
+    r.max_v = std::max(r.max_v, cmd.v);
+    for (int k = 0; k < 5; ++k) {
+      pose.x += cmd.v * std::cos(pose.yaw) * 0.01;
+      pose.y += cmd.v * std::sin(pose.yaw) * 0.01;
+      pose.yaw = wrap_angle(pose.yaw + cmd.omega * 0.01);
+    }
+  }
+  r.pose = pose;
+  return r;
+}
+
+TEST(Spin, ReachesItsAngleEitherWay) {
+  for (double angle : {M_PI / 2, -M_PI / 2, 7.0}) {
+    SpinConfig cfg;
+    cfg.angle = angle;
+    Spin spin(cfg);
+    const Pose2 start{1.0, 2.0, 3.0};
+    const RunResult r = run(spin, start, 20.0);
+    EXPECT_EQ(r.status, RecoveryOutput::Status::Done) << angle;
+    EXPECT_NEAR(spin.turned(), angle, 0.05) << angle;
+    EXPECT_NEAR(wrap_angle(r.pose.yaw - start.yaw - angle), 0.0, 0.05) << angle;
+    EXPECT_NEAR(r.pose.x, 1.0, 1e-12);
+    EXPECT_EQ(r.max_abs_v, 0.0);
+  }
+}
+
+TEST(Spin, TimesOut) {
+  SpinConfig cfg;
+  cfg.timeout_s = 1.0;
+  Spin spin(cfg);
+  ControlInput in;  // the pose never changes: a robot that cannot turn
+  RecoveryOutput out;
+  for (in.time = 0.0; in.time < 2.0; in.time += 0.05) {
+    out = spin.update(in);
+    if (out.status != RecoveryOutput::Status::Running) break;
+  }
+  EXPECT_EQ(out.status, RecoveryOutput::Status::Failed);
+  EXPECT_GT(in.time, 1.0);
+}
+
+// Free 3 m x 2 m, lethal column at x = 0.5..0.55.
+Costmap wall_at_half_metre() {
+  Costmap cm(GridGeometry{60, 40, 0.05, {0.0, 0.0}}, 0);
+  for (int y = 0; y < 40; ++y) cm.at({10, y}) = Costmap::kLethal;
+  return cm;
+}
+
+TEST(BackUp, ReversesItsDistanceWhenClear) {
+  const Costmap cm = wall_at_half_metre();
+  BackUp back_up;
+  const RunResult r = run(back_up, Pose2{1.5, 1.0, 0.0}, 20.0, &cm);
+  EXPECT_EQ(r.status, RecoveryOutput::Status::Done);
+  EXPECT_NEAR(r.pose.x, 1.5 - 0.15, 0.01);
+  EXPECT_LE(r.max_v, 0.0);
+  EXPECT_LE(r.max_abs_v, 0.05 + 1e-12);
+}
+
+TEST(BackUp, RefusesWhenObstacleBehind) {
+  const Costmap cm = wall_at_half_metre();
+  BackUp back_up;
+  // The disc's back edge is 0.85 - 0.21 - 0.55 = 0.09 m from the wall's face: less than the 0.15 m to reverse.
+  const RunResult r = run(back_up, Pose2{0.85, 1.0, 0.0}, 5.0, &cm);
+  EXPECT_EQ(r.status, RecoveryOutput::Status::Failed);
+  EXPECT_EQ(r.time, 0.0);  // refused on the first step, before moving
+  EXPECT_EQ(r.pose.x, 0.85);
+
+  // The same wall seen only by the lidar, 0.3 m straight behind.
+  LaserScan scan;
+  scan.angle_min = -M_PI;
+  scan.angle_increment = 2.0 * M_PI / 360.0;
+  scan.ranges.assign(360, LaserScan::kNoHit);
+  scan.ranges[0] = 0.3f;  // beam at -pi, pointing backwards
+  BackUp by_scan;
+  EXPECT_EQ(run(by_scan, Pose2{1.5, 1.0, 0.0}, 5.0, nullptr, &scan).status, RecoveryOutput::Status::Failed);
+}
+
+TEST(BackUp, EscapesWhenTouchingAnObstacleInFront) {
+  Costmap cm(GridGeometry{60, 40, 0.05, {0.0, 0.0}}, 0);
+  for (int y = 0; y < 40; ++y) cm.at({40, y}) = Costmap::kLethal;  // x = 2.0 ahead
+  BackUp back_up;
+  const RunResult r = run(back_up, Pose2{1.85, 1.0, 0.0}, 20.0, &cm);  // disc overlaps the wall by 0.06 m
+  EXPECT_EQ(r.status, RecoveryOutput::Status::Done);
+  EXPECT_NEAR(r.pose.x, 1.7, 0.01);
+}
+
+TEST(Wait, HoldsStillForItsDuration) {
+  Wait wait(WaitConfig{1.0});
+  const RunResult r = run(wait, Pose2{}, 5.0);
+  EXPECT_EQ(r.status, RecoveryOutput::Status::Done);
+  EXPECT_NEAR(r.time, 1.0, 0.051);
+  EXPECT_EQ(r.max_abs_v, 0.0);
+  EXPECT_THROW(Wait(WaitConfig{-1.0}), ParameterError);
+}
+
+// Ends after a fixed number of updates with a chosen status, logging when it runs.
+class Scripted final : public RecoveryBehavior {
+ public:
+  Scripted(std::string name, int steps, RecoveryOutput::Status end, std::vector<std::string>* log)
+      : name_(std::move(name)), steps_(steps), end_(end), log_(log) {}
+  std::string name() const override { return name_; }
+  void reset() override { count_ = 0; }
+  RecoveryOutput update(const ControlInput&) override {
+    log_->push_back(name_);
+    RecoveryOutput out;
+    if (++count_ >= steps_) out.status = end_;
+    out.command.omega = 0.1;
+    return out;
+  }
+
+ private:
+  std::string name_;
+  int steps_;
+  RecoveryOutput::Status end_;
+  std::vector<std::string>* log_;
+  int count_ = 0;
+};
+
+TEST(RecoverySequence, RunsInOrderAndRecordsFailures) {
+  std::vector<std::string> log;
+  std::vector<std::unique_ptr<RecoveryBehavior>> b;
+  b.push_back(std::make_unique<Scripted>("a", 2, RecoveryOutput::Status::Done, &log));
+  b.push_back(std::make_unique<Scripted>("b", 1, RecoveryOutput::Status::Failed, &log));
+  b.push_back(std::make_unique<Scripted>("c", 3, RecoveryOutput::Status::Done, &log));
+  RecoverySequence seq(std::move(b));
+  ControlInput in;
+  std::vector<RecoveryOutput::Status> statuses;
+  for (int i = 0; i < 10; ++i) {
+    const RecoveryOutput out = seq.update(in);
+    statuses.push_back(out.status);
+    if (out.status == RecoveryOutput::Status::Done) break;
+  }
+  EXPECT_EQ(log, (std::vector<std::string>{"a", "a", "b", "c", "c", "c"}));
+  // a's end hands over to b in the same step, whose failure hands over to c.
+  ASSERT_EQ(statuses.size(), 4u);
+  EXPECT_EQ(statuses.back(), RecoveryOutput::Status::Done);
+  EXPECT_EQ(seq.outcomes(), (std::vector<RecoveryOutput::Status>{RecoveryOutput::Status::Done,
+                                                                  RecoveryOutput::Status::Failed,
+                                                                  RecoveryOutput::Status::Done}));
+  EXPECT_EQ(seq.current_name(), "");
+  seq.reset();
+  EXPECT_EQ(seq.current(), 0u);
+  EXPECT_TRUE(seq.outcomes().empty());
+}
+
+TEST(RecoverySequence, DefaultIsWaitBackUpSpin) {
+  const Costmap cm(GridGeometry{60, 40, 0.05, {0.0, 0.0}}, 0);
+  RecoverySequence seq = make_default_recovery(WaitConfig{0.5});
+  std::vector<std::string> names;
+  const RunResult r = run(seq, Pose2{1.5, 1.0, 0.0}, 30.0, &cm, nullptr, &names);
+  EXPECT_EQ(r.status, RecoveryOutput::Status::Done);
+  EXPECT_EQ(names, (std::vector<std::string>{"wait", "back_up", "spin", ""}));
+  EXPECT_NEAR(r.pose.x, 1.35, 0.01);
+  EXPECT_NEAR(wrap_angle(r.pose.yaw - M_PI / 2), 0.0, 0.05);
+}
+
+}  // namespace
+}  // namespace fhdrl
