@@ -1,0 +1,62 @@
+#pragma once
+/// Detects and clusters frontiers and finds a reachable goal point for each.
+#include <fhdrl/core/costmap.hpp>
+#include <fhdrl/core/occupancy_grid.hpp>
+#include <fhdrl/frontier/frontier.hpp>
+#include <fhdrl/frontier/path_distance.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace fhdrl {
+
+struct FrontierConfig {
+  double min_size_m = 0.75;            ///< frontiers with length_m below this are dropped, metres
+  double goal_search_radius_m = 1.5;   ///< goal points are searched within this distance of the centroid, metres
+  double start_search_radius_m = 0.5;  ///< see PathDistanceField::compute, metres
+  /// Clusters in which more than this fraction of cells lie within two cells of an occupied cell
+  /// are dropped: they are the unknown insides of walls seen through cells that grazing rays
+  /// cleared, which no viewpoint can explore. 1 keeps every cluster (the paper's Algorithm 1 alone).
+  double max_wall_contact_fraction = 0.5;
+  /// Throws ParameterError naming the field and value when a field is negative or not finite.
+  void validate() const;
+};
+
+class FrontierDetector {
+ public:
+  FrontierConfig config;
+
+  FrontierDetector() = default;
+  explicit FrontierDetector(const FrontierConfig& c) : config(c) { config.validate(); }
+
+  /// Frontier cells, 8-connected clusters and their geometry (map frame, metres), with no goal
+  /// search; frontiers shorter than config.min_size_m are dropped. Reuses internal buffers.
+  const std::vector<Frontier>& cluster(const OccupancyGrid& grid);
+
+  /// Fills goal, goal_cell and path_distance_m of each frontier: the traversable cell that
+  /// path_distances reaches nearest the frontier's anchor — its cell nearest the centroid — within
+  /// config.goal_search_radius_m, failing that the nearest of the frontier's own cells. For a straight
+  /// frontier the anchor is the centroid; for a curved one the centroid may lie far off the frontier
+  /// (inside a wall, or at the robot for a ring around it), the anchor never does. Frontiers without
+  /// such a cell keep an empty goal.
+  void assign_goals(std::vector<Frontier>& frontiers, const Costmap& costmap,
+                    const PathDistanceField& path_distances) const;
+
+  /// cluster() then path distances from robot (map frame) over costmap then assign_goals(). The
+  /// costmap must share the grid's geometry. Unreachable frontiers are still returned.
+  std::vector<Frontier> detect(const OccupancyGrid& grid, const Costmap& costmap, const Pose2& robot);
+
+  /// The path distance field of the last detect() call.
+  const PathDistanceField& path_distances() const { return path_distances_; }
+  /// The frontier-cell mask of the last cluster()/detect() call, row-major: nonzero = frontier cell
+  /// (clustering marks visited cells 2 in place instead of keeping a second grid-sized buffer).
+  const std::vector<std::uint8_t>& mask() const { return mask_; }
+
+ private:
+  std::vector<std::uint8_t> mask_;
+  std::vector<Cell> queue_;
+  std::vector<Frontier> frontiers_;
+  PathDistanceField path_distances_;
+};
+
+}  // namespace fhdrl

@@ -1,0 +1,79 @@
+#include <fhdrl/frontier/frontier_cells.hpp>
+
+#include <algorithm>
+#include <cassert>
+#include <cstring>
+
+namespace fhdrl {
+namespace {
+
+// Bytes are compared as unsigned: ROS unknown (-1) and every negative value have the top bit set,
+// and "free" (0..64) is exactly the unsigned range [0, 65).
+constexpr std::uint8_t kFreeLimit = static_cast<std::uint8_t>(OccupancyGrid::kOccupiedThreshold);
+constexpr std::uint64_t kHigh = 0x8080808080808080ULL;
+constexpr std::uint64_t kLow7 = 0x7F7F7F7F7F7F7F7FULL;
+// (b & 0x7F) + kFreeBias sets the top bit exactly when (b & 0x7F) >= 65, without carrying into the
+// next byte (127 + 63 < 256).
+constexpr std::uint64_t kFreeBias = 0x0101010101010101ULL * (128u - kFreeLimit);
+
+inline std::uint64_t load8(const std::int8_t* p) {
+  std::uint64_t w;
+  std::memcpy(&w, p, sizeof w);
+  return w;
+}
+
+inline bool unknown(std::int8_t v) { return v < 0; }
+inline bool free_cell(std::int8_t v) { return static_cast<std::uint8_t>(v) < kFreeLimit; }
+
+// One cell with full bounds checks, for the edge columns and the row tails.
+inline std::uint8_t frontier_at(const std::int8_t* row, const std::int8_t* up, const std::int8_t* down, int x,
+                                int width) {
+  if (!free_cell(row[x])) return 0;
+  const bool u = (x > 0 && unknown(row[x - 1])) || (x + 1 < width && unknown(row[x + 1])) ||
+                 (up != nullptr && unknown(up[x])) || (down != nullptr && unknown(down[x]));
+  return u ? 1 : 0;
+}
+
+}  // namespace
+
+void detect_frontier_cells(const OccupancyGrid& grid, const CellRect& region, std::vector<std::uint8_t>& mask) {
+  const GridGeometry& g = grid.geometry;
+  assert(mask.size() == g.size());
+  assert(grid.data.size() == g.size());
+  const CellRect r = region.clipped(g.bounds());
+  if (r.empty()) return;
+  const int w = g.width;
+  const int h = g.height;
+  // The interior span where all 4 neighbours exist in x and 8-byte loads at x-1 .. x+8 stay in the row.
+  const int xi0 = std::max(r.x0, 1);
+  const int xi1 = std::min(r.x1, w - 1);
+  for (int y = r.y0; y < r.y1; ++y) {
+    const std::int8_t* row = grid.data.data() + static_cast<std::size_t>(y) * w;
+    const std::int8_t* up = y + 1 < h ? row + w : nullptr;
+    const std::int8_t* down = y > 0 ? row - w : nullptr;
+    std::uint8_t* out = mask.data() + static_cast<std::size_t>(y) * w;
+    if (r.x0 == 0) out[0] = frontier_at(row, up, down, 0, w);
+    // A missing row above/below is replaced by the row itself: a cell that is free is not unknown,
+    // so it adds nothing, and a cell that is not free is rejected anyway.
+    const std::int8_t* up_or_row = up != nullptr ? up : row;
+    const std::int8_t* down_or_row = down != nullptr ? down : row;
+    int x = xi0;
+    for (; x + 8 <= xi1; x += 8) {
+      const std::uint64_t c = load8(row + x);
+      const std::uint64_t not_free = (c | ((c & kLow7) + kFreeBias)) & kHigh;
+      const std::uint64_t unk =
+          (load8(row + x - 1) | load8(row + x + 1) | load8(up_or_row + x) | load8(down_or_row + x)) & kHigh;
+      const std::uint64_t hit = (unk & ~not_free) >> 7;
+      std::memcpy(out + x, &hit, sizeof hit);
+    }
+    for (; x < xi1; ++x) out[x] = frontier_at(row, up, down, x, w);
+    if (r.x1 == w && w > 1) out[w - 1] = frontier_at(row, up, down, w - 1, w);
+  }
+}
+
+void detect_frontier_cells(const OccupancyGrid& grid, std::vector<std::uint8_t>& mask) {
+  mask.resize(grid.geometry.size());
+  detect_frontier_cells(grid, grid.geometry.bounds(), mask);
+}
+
+}  // namespace fhdrl

@@ -1,0 +1,175 @@
+#include <fhdrl/frontier/frontier_detector.hpp>
+
+#include <fhdrl/core/error.hpp>
+#include <fhdrl/frontier/frontier_cells.hpp>
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <cstring>
+
+namespace fhdrl {
+
+void FrontierConfig::validate() const {
+  require(std::isfinite(min_size_m) && min_size_m >= 0.0, "FrontierConfig.min_size_m", "finite and >= 0",
+          min_size_m);
+  require(std::isfinite(goal_search_radius_m) && goal_search_radius_m >= 0.0, "FrontierConfig.goal_search_radius_m",
+          "finite and >= 0", goal_search_radius_m);
+  require(std::isfinite(start_search_radius_m) && start_search_radius_m >= 0.0,
+          "FrontierConfig.start_search_radius_m", "finite and >= 0", start_search_radius_m);
+  require(max_wall_contact_fraction >= 0.0 && max_wall_contact_fraction <= 1.0,
+          "FrontierConfig.max_wall_contact_fraction", "in [0, 1]", max_wall_contact_fraction);
+}
+
+namespace {
+
+// Fraction of the cells with an occupied cell at most two cells away. Grazing lidar rays clear
+// short runs of a wall's face, and the unknown inside of the wall then shows through as a
+// "frontier" that hugs the wall and that no viewpoint can ever clear; real frontiers come near
+// walls only at their ends.
+double wall_contact_fraction(const OccupancyGrid& grid, const std::vector<Cell>& cells) {
+  const GridGeometry& g = grid.geometry;
+  std::size_t touching = 0;
+  for (const Cell& c : cells) {
+    bool touch = false;
+    for (int dy = -2; dy <= 2 && !touch; ++dy)
+      for (int dx = -2; dx <= 2 && !touch; ++dx) {
+        const Cell n{c.x + dx, c.y + dy};
+        touch = g.contains(n) && grid.is_occupied(n);
+      }
+    touching += touch;
+  }
+  return cells.empty() ? 0.0 : static_cast<double>(touching) / static_cast<double>(cells.size());
+}
+
+}  // namespace
+
+const std::vector<Frontier>& FrontierDetector::cluster(const OccupancyGrid& grid) {
+  const GridGeometry& g = grid.geometry;
+  detect_frontier_cells(grid, mask_);
+  frontiers_.clear();
+  const int w = g.width;
+  const int h = g.height;
+  const std::size_t n = g.size();
+  std::uint8_t* m = mask_.data();
+  constexpr std::uint8_t kVisited = 2;
+  std::size_t i = 0;
+  while (i < n) {
+    // Skip empty stretches a word at a time: most of a map holds no frontier cell.
+    if (i + 8 <= n) {
+      std::uint64_t word;
+      std::memcpy(&word, m + i, sizeof word);
+      if (word == 0) {
+        i += 8;
+        continue;
+      }
+    }
+    if (m[i] != 1) {
+      ++i;
+      continue;
+    }
+    // BFS over 8-neighbours; the queue ends up holding exactly the cluster's cells. It stores cells,
+    // not indices, so no division is needed per visited cell.
+    queue_.clear();
+    queue_.push_back(g.cell(i));
+    m[i] = kVisited;
+    long sum_x = 0, sum_y = 0;
+    for (std::size_t head = 0; head < queue_.size(); ++head) {
+      const Cell c = queue_[head];
+      sum_x += c.x;
+      sum_y += c.y;
+      const int ya = std::max(c.y - 1, 0), yb = std::min(c.y + 1, h - 1);
+      const int xa = std::max(c.x - 1, 0), xb = std::min(c.x + 1, w - 1);
+      for (int ny = ya; ny <= yb; ++ny) {
+        std::uint8_t* row = m + static_cast<std::size_t>(ny) * w;
+        for (int nx = xa; nx <= xb; ++nx) {
+          if (row[nx] == 1) {
+            row[nx] = kVisited;
+            queue_.push_back({nx, ny});
+          }
+        }
+      }
+    }
+    ++i;
+    const double length = static_cast<double>(queue_.size()) * g.resolution;
+    if (length < config.min_size_m) continue;
+    if (config.max_wall_contact_fraction < 1.0 && wall_contact_fraction(grid, queue_) > config.max_wall_contact_fraction)
+      continue;
+    Frontier f;
+    const double count = static_cast<double>(queue_.size());
+    // Mean of the cell centres, from integer sums (exact for any realistic cluster).
+    f.centroid = g.center({0, 0}) + g.resolution * Vec2(static_cast<double>(sum_x) / count,
+                                                        static_cast<double>(sum_y) / count);
+    f.cells.assign(queue_.begin(), queue_.end());
+    double best = -1.0;
+    for (const Cell& c : f.cells) {
+      const double d2 = (g.center(c) - f.centroid).squaredNorm();
+      if (d2 > best) {
+        best = d2;
+        f.farthest = g.center(c);
+      }
+    }
+    f.radius_m = std::sqrt(best);
+    f.length_m = length;
+    frontiers_.push_back(std::move(f));
+  }
+  return frontiers_;
+}
+
+void FrontierDetector::assign_goals(std::vector<Frontier>& frontiers, const Costmap& costmap,
+                                    const PathDistanceField& path_distances) const {
+  const GridGeometry& g = costmap.geometry;
+  const int n = static_cast<int>(std::ceil(config.goal_search_radius_m / g.resolution));
+  const double r2 = config.goal_search_radius_m * config.goal_search_radius_m;
+  for (Frontier& f : frontiers) {
+    f.goal.reset();
+    f.goal_cell.reset();
+    f.path_distance_m = PathDistanceField::kUnreachable;
+    // The search is centred on the frontier cell nearest the centroid, not on the centroid: for a
+    // straight frontier they coincide, but the centroid of a ring of frontier around a robot in
+    // an open area is the robot itself (explore_lite's "goal at the robot's own position").
+    Vec2 anchor = f.centroid;
+    double anchor_d2 = std::numeric_limits<double>::infinity();
+    for (const Cell& c : f.cells) {
+      const double d2 = (g.center(c) - f.centroid).squaredNorm();
+      if (d2 < anchor_d2) {
+        anchor_d2 = d2;
+        anchor = g.center(c);
+      }
+    }
+    std::optional<Cell> best;
+    double best_d2 = 0.0;
+    auto consider = [&](Cell c, double limit2) {
+      if (!g.contains(c) || !Costmap::traversable(costmap.at(c))) return;
+      if (!std::isfinite(path_distances.at(c))) return;
+      const double d2 = (g.center(c) - anchor).squaredNorm();
+      if (d2 > limit2) return;
+      if (!best || d2 < best_d2) {
+        best = c;
+        best_d2 = d2;
+      }
+    };
+    const Cell c0 = g.cell_of(anchor);
+    for (int y = c0.y - n; y <= c0.y + n; ++y)
+      for (int x = c0.x - n; x <= c0.x + n; ++x) consider({x, y}, r2);
+    // A long curved frontier can have its centroid far inside unknown space; its own cells are free,
+    // so they are the fallback before declaring it unreachable.
+    if (!best)
+      for (const Cell& c : f.cells) consider(c, std::numeric_limits<double>::infinity());
+    if (best) {
+      f.goal_cell = best;
+      f.goal = g.center(*best);
+      f.path_distance_m = path_distances.at(*best);
+    }
+  }
+}
+
+std::vector<Frontier> FrontierDetector::detect(const OccupancyGrid& grid, const Costmap& costmap, const Pose2& robot) {
+  assert(grid.geometry == costmap.geometry);
+  std::vector<Frontier> result = cluster(grid);
+  path_distances_.compute(costmap, robot.position(), config.start_search_radius_m);
+  assign_goals(result, costmap, path_distances_);
+  return result;
+}
+
+}  // namespace fhdrl
