@@ -202,6 +202,7 @@ struct ExplorationTrial::Impl {
   // Detect, select, and decide whether to keep, replace or give up the current goal.
   void select_goal(double t) {
     refresh_costmap();
+    ++result.selections;
     const Pose2 pose = sim.pose();
     frontiers = detector.detect(mapper->grid(), costmap, pose);
     candidates.clear();

@@ -25,6 +25,7 @@ nlohmann::ordered_json deterministic_fields(const TrialResult& r, const TrialInf
   j["blacklisted"] = r.blacklisted;
   j["recoveries"] = r.recoveries;
   j["replans"] = r.replans;
+  j["selections"] = r.selections;
   j["explorable_area_m2"] = r.explorable_area_m2;
   return j;
 }

@@ -33,6 +33,7 @@ struct TrialResult {
   int blacklisted = 0;           ///< goals given up on (unreachable or stalled; never preempted ones)
   int recoveries = 0;            ///< recovery sequences run
   int replans = 0;               ///< global plans computed
+  int selections = 0;            ///< frontier detections + selections run
   double explorable_area_m2 = 0.0;
   std::vector<TimelineSample> timeline;  ///< 1 Hz
   Path trajectory;                       ///< ground-truth positions, map frame
