@@ -98,7 +98,8 @@ std::map<std::string, Section> sections(ExplorationConfig& c) {
                     {"inflate_unknown", set(c.inflation.inflate_unknown)}};
   s["frontier"] = {{"min_size_m", set(c.frontier.min_size_m)},
                    {"goal_search_radius_m", set(c.frontier.goal_search_radius_m)},
-                   {"start_search_radius_m", set(c.frontier.start_search_radius_m)}};
+                   {"start_search_radius_m", set(c.frontier.start_search_radius_m)},
+                   {"max_wall_contact_fraction", set(c.frontier.max_wall_contact_fraction)}};
   s["heuristic"] = {{"selector", set(c.selector)},
                     {"alpha", set(c.heuristic.alpha)},
                     {"beta", set(c.heuristic.beta)},
