@@ -74,6 +74,7 @@ loop:
   hysteresis: 0.15
   hysteresis_abs: 0.02
   min_goal_time_s: 3.0
+  preemption_tabu_s: 60.0
   goal_match_radius_m: 1.0
   replan_period_s: 5.0
   blacklist_radius_m: 0.6

@@ -18,6 +18,7 @@ void LoopConfig::validate() const {
   non_negative(hysteresis, "loop.hysteresis");
   non_negative(hysteresis_abs, "loop.hysteresis_abs");
   non_negative(min_goal_time_s, "loop.min_goal_time_s");
+  non_negative(preemption_tabu_s, "loop.preemption_tabu_s");
   positive(goal_match_radius_m, "loop.goal_match_radius_m");
   positive(goal_moved_m, "loop.goal_moved_m");
   positive(replan_period_s, "loop.replan_period_s");
@@ -125,6 +126,7 @@ std::map<std::string, Section> sections(ExplorationConfig& c) {
                {"hysteresis", set(c.loop.hysteresis)},
                {"hysteresis_abs", set(c.loop.hysteresis_abs)},
                {"min_goal_time_s", set(c.loop.min_goal_time_s)},
+               {"preemption_tabu_s", set(c.loop.preemption_tabu_s)},
                {"goal_match_radius_m", set(c.loop.goal_match_radius_m)},
                {"replan_period_s", set(c.loop.replan_period_s)},
                {"blacklist_radius_m", set(c.loop.blacklist_radius_m)},

@@ -77,6 +77,7 @@ struct ExplorationTrial::Impl {
   Path plan;
   double last_plan_time = -kInf;
   std::vector<Vec2> blacklist;
+  std::vector<std::pair<Vec2, double>> preempted;  // goal points left for a better one, and when
 
   Impl(const OccupancyGrid& ground_truth, const ExplorationConfig& cfg, const Pose2& start, std::uint64_t seed,
        std::unique_ptr<Controller> ctrl)
@@ -110,6 +111,14 @@ struct ExplorationTrial::Impl {
     inflater.inflate_region(mapper->grid(), map_changed, costmap);
     map_changed = {};
     map_dirty = false;
+  }
+
+  // A goal given up for a better one may not win back the robot by preemption for a while:
+  // scores shift as the robot moves, and without this two frontiers can trade places forever.
+  bool recently_preempted(const Vec2& point, double t) const {
+    for (const auto& [p, when] : preempted)
+      if (t - when < config.loop.preemption_tabu_s && (p - point).norm() < config.loop.goal_match_radius_m) return true;
+    return false;
   }
 
   bool blacklisted(const Frontier& f) const {
@@ -250,7 +259,9 @@ struct ExplorationTrial::Impl {
     }
     const double current_h = selection.scores[*current].h;
     const double margin = std::max(config.loop.hysteresis * std::abs(current_h), config.loop.hysteresis_abs);
-    if (*current != best && t - goal->since >= config.loop.min_goal_time_s && best_h < current_h - margin) {
+    if (*current != best && t - goal->since >= config.loop.min_goal_time_s && best_h < current_h - margin &&
+        !recently_preempted(*candidates[best].goal, t)) {
+      preempted.push_back({goal->point, t});
       adopt(candidates[best], best_h, t);  // preempted: a better goal, never blacklisted
       return;
     }

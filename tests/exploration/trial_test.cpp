@@ -200,3 +200,24 @@ TEST(FailureModes, StuckRobotRecoversThenBlacklistsThenEnds) {
 
 }  // namespace
 }  // namespace fhdrl
+
+namespace fhdrl {
+namespace {
+
+TEST(FailureModes, PreemptionNeverTradesTwoGoalsForever) {
+  // The authors' as-coded score follows the Euclidean distance to a frontier's nearest cell; in
+  // scenario II it once made two frontiers win in turn every 18 s for hours. A goal given up for a
+  // better one may not come back by preemption within loop.preemption_tabu_s.
+  const LoadedMap map = load_map(std::string(std::getenv("FHDRL_DATA_DIR")) + "/maps/scenario2.yaml");
+  ExplorationConfig config;
+  config.selector = "fh-as-coded";
+  config.loop.time_limit_s = 2400.0;
+  ExplorationTrial trial(map.grid, config, default_start_pose(map.grid, config, 1), 1);
+  const TrialResult& r = trial.run();
+  EXPECT_TRUE(r.completed) << r.end_reason;
+  EXPECT_GE(r.exploration_rate, 97.0);
+  EXPECT_LT(r.goals, 80);
+}
+
+}  // namespace
+}  // namespace fhdrl

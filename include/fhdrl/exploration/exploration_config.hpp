@@ -22,6 +22,8 @@ struct LoopConfig {
   double hysteresis = 0.15;
   double hysteresis_abs = 0.02;
   double min_goal_time_s = 3.0;      ///< a goal is kept at least this long unless it is reached or vanishes
+  /// A goal point left for a better one cannot preempt the next goal for this long, seconds.
+  double preemption_tabu_s = 60.0;
   double goal_match_radius_m = 1.0;  ///< a frontier still "is" the goal when its goal point lies this close, metres
   double goal_moved_m = 0.3;         ///< replan when the goal point moves more than this, metres
   double replan_period_s = 5.0;      ///< replan periodically anyway, seconds
