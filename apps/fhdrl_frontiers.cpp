@@ -1,0 +1,159 @@
+// fhdrl_frontiers: detect, score and rank the frontiers of a map seen from one robot pose.
+#include <fhdrl/core/error.hpp>
+#include <fhdrl/frontier/frontier_detector.hpp>
+#include <fhdrl/io/map_io.hpp>
+#include <fhdrl/planning/inflation.hpp>
+#include <fhdrl/scoring/frontier_selector.hpp>
+#include <fhdrl/viz/frontier_figure.hpp>
+#include <fhdrl/viz/map_image.hpp>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+using namespace fhdrl;
+
+const char* kDescription = R"(Detect, score and rank the frontiers of a map from one robot pose.
+
+A frontier is a cluster of free cells next to unknown ones (the FH-DRL paper's Algorithm 1,
+8-connected, at least 0.75 m long). The robot's known map here is the loaded map; its costmap is
+that map inflated as Nav2 does. Each frontier gets, with the default selector "fh":
+  D  distance score in [0,1]: tanh(e^(d/beta) * sigmoid(e^(d/beta) * (1 - csch(d/alpha)))),
+     d = straight-line distance robot -> frontier centroid (m); near 0 close by, 1 far away.
+  O  occupancy score: the average costmap weight inside the circle through the frontier's farthest
+     cell (unknown 0, lethal 1) times sech(frontier length in m); low = mostly unknown, big.
+  h  = gamma*D + (1-gamma)*O. The goal is the reachable frontier with the lowest h (marked *).
+Other selectors: fh-as-coded (the authors' code), nf (nearest by path), cfe, gdae (D, O empty).
+
+Example:
+  fhdrl_frontiers --map data/maps/scenario1.yaml --pose 1.0,1.0,0 --png out/frontiers.png)";
+
+struct PoseArg {
+  double x = 0.0, y = 0.0, yaw = 0.0;
+};
+
+PoseArg parse_pose(const std::string& text) {
+  PoseArg p;
+  char c1 = 0, c2 = 0;
+  std::istringstream in(text);
+  std::string rest;
+  if (!(in >> p.x >> c1 >> p.y >> c2 >> p.yaw) || c1 != ',' || c2 != ',' || (in >> rest) || !std::isfinite(p.x) ||
+      !std::isfinite(p.y) || !std::isfinite(p.yaw))
+    throw ParameterError("--pose", "expected X,Y,YAW (metres, metres, radians), got '" + text + "'");
+  return p;
+}
+
+std::string fixed(double v, int digits) {
+  if (!std::isfinite(v)) return v > 0 ? "inf" : (v < 0 ? "-inf" : "nan");
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+nlohmann::json optional_number(const std::optional<double>& v) {
+  return v && std::isfinite(*v) ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{kDescription, "fhdrl_frontiers"};
+  std::string map_path, pose_text, png_path, selector_name = "fh";
+  HeuristicConfig heuristic;
+  bool json = false;
+  app.add_option("--map", map_path, "map_server YAML file")->required();
+  app.add_option("--pose", pose_text, "robot pose X,Y,YAW in the map frame (metres, radians)")->required();
+  app.add_option("--selector", selector_name, "fh | fh-as-coded | nf | cfe | gdae")->capture_default_str();
+  app.add_option("--alpha", heuristic.alpha, "D: where the slope begins (m)")->capture_default_str();
+  app.add_option("--beta", heuristic.beta, "D: steepness (m)")->capture_default_str();
+  app.add_option("--gamma", heuristic.gamma, "weight of D in h, in [0,1]")->capture_default_str();
+  app.add_flag("--json", json, "print JSON instead of a table");
+  app.add_option("--png", png_path, "also write the frontier figure to this PNG");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+
+  const PoseArg p = parse_pose(pose_text);
+  const Pose2 robot{p.x, p.y, p.yaw};
+  auto selector = make_selector(selector_name, heuristic);  // validates the heuristic too
+  const LoadedMap map = load_map(map_path);
+  const OccupancyGrid& grid = map.grid;
+  const Costmap costmap = inflate(grid, InflationConfig{});
+
+  const Cell rc = grid.geometry.cell_of(robot.position());
+  if (!grid.geometry.contains(rc)) {
+    const Vec2 hi = grid.geometry.max_corner();
+    throw ParameterError("--pose", "(" + fixed(p.x, 3) + ", " + fixed(p.y, 3) + ") is outside the map " + map_path +
+                                       " which spans [" + fixed(grid.geometry.origin.x(), 3) + ", " +
+                                       fixed(hi.x(), 3) + "] x [" + fixed(grid.geometry.origin.y(), 3) + ", " +
+                                       fixed(hi.y(), 3) + "] m");
+  }
+  const std::uint8_t cost = costmap.at(rc);
+  if (!Costmap::traversable(cost)) {
+    const std::string what = cost == Costmap::kLethal       ? "an obstacle"
+                             : cost == Costmap::kInscribed  ? "an inscribed cell (too close to an obstacle)"
+                                                            : "unknown space";
+    throw ParameterError("--pose", "(" + fixed(p.x, 3) + ", " + fixed(p.y, 3) + ") lies in " + what + " of " +
+                                       map_path + "; pick a free cell");
+  }
+
+  FrontierDetector detector;
+  const std::vector<Frontier> frontiers = detector.detect(grid, costmap, robot);
+  const Selection sel = selector->select(frontiers, SelectionContext{costmap, robot, &detector.path_distances()});
+
+  if (json) {
+    nlohmann::json out;
+    out["frontiers"] = nlohmann::json::array();
+    for (std::size_t i = 0; i < frontiers.size(); ++i) {
+      const Frontier& f = frontiers[i];
+      const FrontierScore& s = sel.scores[i];
+      out["frontiers"].push_back({{"id", i},
+                                  {"cells", f.cells.size()},
+                                  {"length_m", f.length_m},
+                                  {"centroid", {f.centroid.x(), f.centroid.y()}},
+                                  {"radius_m", f.radius_m},
+                                  {"D", optional_number(s.D)},
+                                  {"O", optional_number(s.O)},
+                                  {"h", optional_number(s.h)}});
+    }
+    out["chosen"] = sel.chosen ? nlohmann::json(*sel.chosen) : nlohmann::json(nullptr);
+    std::cout << out.dump() << "\n";
+  } else {
+    std::printf("%s: %zu frontiers, selector %s, robot (%.3f, %.3f, %.3f)\n", map_path.c_str(), frontiers.size(),
+                selector->name().c_str(), p.x, p.y, p.yaw);
+    std::printf("   %4s %6s %9s %20s %9s %9s %9s %10s %s\n", "id", "cells", "length_m", "centroid", "radius_m", "D", "O",
+                "h", "reachable");
+    for (std::size_t i = 0; i < frontiers.size(); ++i) {
+      const Frontier& f = frontiers[i];
+      const FrontierScore& s = sel.scores[i];
+      const std::string centroid = "(" + fixed(f.centroid.x(), 2) + ", " + fixed(f.centroid.y(), 2) + ")";
+      std::printf(" %c %4zu %6zu %9.2f %20s %9.3f %9s %9s %10s %s\n", sel.chosen == i ? '*' : ' ', i, f.cells.size(),
+                  f.length_m, centroid.c_str(), f.radius_m, s.D ? fixed(*s.D, 4).c_str() : "-",
+                  s.O ? fixed(*s.O, 4).c_str() : "-", fixed(s.h, 4).c_str(), s.reachable ? "yes" : "no");
+    }
+    if (!sel.chosen) std::printf("no reachable frontier\n");
+  }
+  if (!png_path.empty()) write_png(draw_frontier_figure(grid, frontiers, robot, sel.chosen), png_path);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const fhdrl::Error& e) {
+    std::cerr << "fhdrl_frontiers: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "fhdrl_frontiers: unexpected error: " << e.what() << "\n";
+    return 3;
+  }
+}
