@@ -74,11 +74,12 @@ loop:
   hysteresis: 0.15
   hysteresis_abs: 0.02
   min_goal_time_s: 3.0
-  preemption_tabu_s: 60.0
+  preemption_tabu_s: .inf      # a goal left for a better one never preempts again
   goal_match_radius_m: 1.0
   replan_period_s: 5.0
   blacklist_radius_m: 0.6
   progress_timeout_s: 10.0
   max_recoveries: 2
+  max_strikes: 2               # give-ups per goal; earlier ones are retried before the run ends
   termination_confirm_s: 3.0
   time_limit_s: 10800.0

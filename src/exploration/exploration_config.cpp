@@ -18,7 +18,8 @@ void LoopConfig::validate() const {
   non_negative(hysteresis, "loop.hysteresis");
   non_negative(hysteresis_abs, "loop.hysteresis_abs");
   non_negative(min_goal_time_s, "loop.min_goal_time_s");
-  non_negative(preemption_tabu_s, "loop.preemption_tabu_s");
+  require(preemption_tabu_s >= 0.0, "loop.preemption_tabu_s", ">= 0 (.inf for ever)", preemption_tabu_s);
+  require(max_strikes >= 1, "loop.max_strikes", ">= 1", max_strikes);
   positive(goal_match_radius_m, "loop.goal_match_radius_m");
   positive(goal_moved_m, "loop.goal_moved_m");
   positive(replan_period_s, "loop.replan_period_s");
@@ -132,6 +133,7 @@ std::map<std::string, Section> sections(ExplorationConfig& c) {
                {"blacklist_radius_m", set(c.loop.blacklist_radius_m)},
                {"progress_timeout_s", set(c.loop.progress_timeout_s)},
                {"max_recoveries", set(c.loop.max_recoveries)},
+               {"max_strikes", set(c.loop.max_strikes)},
                {"termination_confirm_s", set(c.loop.termination_confirm_s)},
                {"time_limit_s", set(c.loop.time_limit_s)}};
   return s;

@@ -76,7 +76,15 @@ struct ExplorationTrial::Impl {
   PlanResult plan_result;
   Path plan;
   double last_plan_time = -kInf;
-  std::vector<Vec2> blacklist;
+  // A goal given up on. It stays in force until no other frontier is left; then every entry with
+  // strikes to spare is lifted once more, so a goal that failed for a passing reason (a moving
+  // obstacle, a map that was still growing) is retried before the run declares itself complete.
+  struct BlacklistEntry {
+    Vec2 point;
+    int strikes = 1;
+    bool active = true;
+  };
+  std::vector<BlacklistEntry> blacklist;
   std::vector<std::pair<Vec2, double>> preempted;  // goal points left for a better one, and when
 
   Impl(const OccupancyGrid& ground_truth, const ExplorationConfig& cfg, const Pose2& start, std::uint64_t seed,
@@ -121,13 +129,30 @@ struct ExplorationTrial::Impl {
     return false;
   }
 
-  bool blacklisted(const Frontier& f) const {
+  bool near(const BlacklistEntry& b, const Frontier& f) const {
     const double r2 = config.loop.blacklist_radius_m * config.loop.blacklist_radius_m;
-    for (const Vec2& b : blacklist) {
-      if ((f.centroid - b).squaredNorm() < r2) return true;
-      if (f.goal && (*f.goal - b).squaredNorm() < r2) return true;
-    }
+    return (f.centroid - b.point).squaredNorm() < r2 || (f.goal && (*f.goal - b.point).squaredNorm() < r2);
+  }
+
+  bool blacklisted(const Frontier& f) const {
+    for (const BlacklistEntry& b : blacklist)
+      if (b.active && near(b, f)) return true;
     return false;
+  }
+
+  // Lifts the entries (with strikes to spare) that hide a reachable frontier; true if any did.
+  bool pardon_blacklisted() {
+    bool lifted = false;
+    for (BlacklistEntry& b : blacklist) {
+      if (!b.active || b.strikes >= config.loop.max_strikes) continue;
+      for (const Frontier& f : frontiers)
+        if (f.reachable() && near(b, f)) {
+          b.active = false;
+          lifted = true;
+          break;
+        }
+    }
+    return lifted;
   }
 
   void record(double t) {
@@ -154,7 +179,15 @@ struct ExplorationTrial::Impl {
   }
 
   void give_up_goal() {
-    blacklist.push_back(goal->point);
+    const double r2 = config.loop.blacklist_radius_m * config.loop.blacklist_radius_m;
+    auto again = std::find_if(blacklist.begin(), blacklist.end(),
+                              [&](const BlacklistEntry& b) { return (b.point - goal->point).squaredNorm() < r2; });
+    if (again != blacklist.end()) {
+      again->active = true;
+      ++again->strikes;
+    } else {
+      blacklist.push_back({goal->point});
+    }
     result.blacklist_points.push_back(goal->point);
     ++result.blacklisted;
     drop_goal();
@@ -223,6 +256,10 @@ struct ExplorationTrial::Impl {
     if (!selection.chosen) {
       if (goal) drop_goal();
       force_select = false;
+      if (pardon_blacklisted()) {
+        force_select = true;  // retry what was given up on, before calling the map complete
+        return;
+      }
       if (no_frontier_since < 0.0) no_frontier_since = t;
       if (t - no_frontier_since >= config.loop.termination_confirm_s) finish(true, "no_frontiers");
       return;

@@ -8,6 +8,7 @@
 #include <fhdrl/scoring/heuristic_config.hpp>
 #include <fhdrl/sim/sim_config.hpp>
 
+#include <limits>
 #include <string>
 
 namespace fhdrl {
@@ -22,8 +23,9 @@ struct LoopConfig {
   double hysteresis = 0.15;
   double hysteresis_abs = 0.02;
   double min_goal_time_s = 3.0;      ///< a goal is kept at least this long unless it is reached or vanishes
-  /// A goal point left for a better one cannot preempt the next goal for this long, seconds.
-  double preemption_tabu_s = 60.0;
+  /// A goal point left for a better one cannot preempt another goal for this long, seconds (it can
+  /// still be chosen when the current goal ends). The default, forever, rules out any A-B-A cycle.
+  double preemption_tabu_s = std::numeric_limits<double>::infinity();
   double goal_match_radius_m = 1.0;  ///< a frontier still "is" the goal when its goal point lies this close, metres
   double goal_moved_m = 0.3;         ///< replan when the goal point moves more than this, metres
   double replan_period_s = 5.0;      ///< replan periodically anyway, seconds
@@ -31,6 +33,8 @@ struct LoopConfig {
   double progress_distance_m = 0.1;  ///< progress = remaining path length shrinking by this much, metres
   double progress_timeout_s = 10.0;  ///< no progress for this long -> a recovery
   int max_recoveries = 2;            ///< recoveries per goal before it is blacklisted (the 30 s of explore_lite)
+  /// Times a goal may be given up on; all but the last are lifted once no other frontier is left.
+  int max_strikes = 2;
   double termination_confirm_s = 3.0; ///< "no reachable frontier" must hold this long before the run ends
   double time_limit_s = 10800.0;     ///< simulated seconds; the run ends uncompleted after this
   double timeline_period_s = 1.0;    ///< timeline sampling period, seconds (1 Hz)
