@@ -1,0 +1,141 @@
+// Runs the built fhdrl_bench: SIGKILL midway and rerun must leave every trial exactly once; shards
+// merged through the app give the same trials.
+#include <fhdrl/exploration/benchmark.hpp>
+#include <fhdrl/io/atomic_file.hpp>
+
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <thread>
+#include <tuple>
+#include <vector>
+
+namespace fhdrl {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string binary() {
+  if (const char* dir = std::getenv("FHDRL_BIN_DIR")) return std::string(dir) + "/fhdrl_bench";
+  return (fs::read_symlink("/proc/self/exe").parent_path().parent_path() / "fhdrl_bench").string();
+}
+
+std::string scenario1() {
+  const char* data = std::getenv("FHDRL_DATA_DIR");
+  return std::string(data ? data : "data") + "/maps/scenario1.yaml";
+}
+
+// Starts fhdrl_bench with the arguments, stdout/stderr to `log`; returns its pid.
+pid_t spawn(const std::vector<std::string>& args, const std::string& log) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    FILE* out = std::freopen(log.c_str(), "w", stdout);
+    if (out == nullptr || ::dup2(::fileno(stdout), 2) < 0) ::_exit(126);
+    std::vector<char*> argv;
+    std::string bin = binary();
+    argv.push_back(bin.data());
+    std::vector<std::string> copy = args;
+    for (std::string& a : copy) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(bin.c_str(), argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::size_t complete_rows(const std::string& csv) {
+  try {
+    return read_trials_csv(csv).size();
+  } catch (const std::exception&) {
+    return 0;
+  }
+}
+
+class BenchApp : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!fs::exists(binary())) GTEST_SKIP() << "fhdrl_bench not built at " << binary();
+    if (!fs::exists(scenario1())) GTEST_SKIP() << "no " << scenario1();
+    dir_ = fs::temp_directory_path() / ("fhdrl_bench_app_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (!dir_.empty()) fs::remove_all(dir_);
+  }
+  std::vector<std::string> args(const std::string& out, const std::string& extra = {}) const {
+    std::vector<std::string> a{"--maps", scenario1(), "--methods", "nf,fh", "--seeds", "4", "--jobs", "1",
+                               "--time-limit", "60", "--no-figures", "--out", out};
+    if (!extra.empty()) {
+      a.push_back("--shard");
+      a.push_back(extra);
+    }
+    return a;
+  }
+  fs::path dir_;
+};
+
+TEST_F(BenchApp, KilledMidwayThenRerunHasEveryTrialOnce) {
+  const std::string out = (dir_ / "run").string(), csv = out + "/trials.csv";
+  const pid_t pid = spawn(args(out), (dir_ / "first.log").string());
+  ASSERT_GT(pid, 0);
+  std::size_t at_kill = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < deadline) {
+    at_kill = complete_rows(csv);
+    if (at_kill >= 1) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "fhdrl_bench finished before it could be killed";
+  ASSERT_GE(at_kill, 1u);
+  const std::size_t after_kill = complete_rows(csv);
+  ASSERT_LT(after_kill, 8u) << "every trial was done before the kill; the test proves nothing";
+
+  EXPECT_EQ(wait_exit(spawn(args(out), (dir_ / "second.log").string())), 0) << read_file((dir_ / "second.log").string());
+  const auto rows = read_trials_csv(csv);
+  std::map<std::tuple<std::string, std::string, std::uint64_t>, int> count;
+  for (const auto& r : rows) ++count[{r.map, r.method, r.seed}];
+  EXPECT_EQ(rows.size(), 8u);
+  EXPECT_EQ(count.size(), 8u);
+  for (const auto& [key, n] : count) EXPECT_EQ(n, 1) << std::get<1>(key) << " seed " << std::get<2>(key);
+  const std::string log = read_file((dir_ / "second.log").string());
+  EXPECT_NE(log.find(std::to_string(after_kill) + " already done"), std::string::npos) << log;
+  EXPECT_TRUE(fs::exists(out + "/table.md"));
+}
+
+TEST_F(BenchApp, ShardsMergeIntoTheWholeRun) {
+  const std::string a = (dir_ / "a").string(), b = (dir_ / "b").string(), m = (dir_ / "m").string();
+  ASSERT_EQ(wait_exit(spawn(args(a, "1/2"), (dir_ / "a.log").string())), 0) << read_file((dir_ / "a.log").string());
+  ASSERT_EQ(wait_exit(spawn(args(b, "2/2"), (dir_ / "b.log").string())), 0);
+  EXPECT_EQ(read_trials_csv(a + "/trials.csv").size(), 4u);
+  EXPECT_EQ(read_trials_csv(b + "/trials.csv").size(), 4u);
+  ASSERT_EQ(wait_exit(spawn({"--merge", a + "," + b, "--out", m}, (dir_ / "m.log").string())), 0)
+      << read_file((dir_ / "m.log").string());
+  EXPECT_EQ(read_trials_csv(m + "/trials.csv").size(), 8u);
+  EXPECT_TRUE(fs::exists(m + "/table.md"));
+  EXPECT_TRUE(fs::exists(m + "/figures/scenario1_rate_by_time.png"));
+  EXPECT_TRUE(fs::exists(m + "/figures/scenario1_paths.png"));
+  // Bad arguments are reported, not crashed on.
+  EXPECT_EQ(wait_exit(spawn({"--maps", scenario1(), "--shard", "3/2", "--out", m}, (dir_ / "bad.log").string())), 1);
+  EXPECT_NE(read_file((dir_ / "bad.log").string()).find("--shard"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace fhdrl
