@@ -83,6 +83,8 @@ endif()
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/fhdrl DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/fhdrl OPTIONAL)
+install(DIRECTORY weights/ DESTINATION ${CMAKE_INSTALL_DATADIR}/fhdrl/weights OPTIONAL)
+install(DIRECTORY configs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/fhdrl/configs OPTIONAL)
 install(EXPORT fhdrlTargets NAMESPACE fhdrl:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fhdrl)
 configure_package_config_file(cmake/fhdrlConfig.cmake.in ${PROJECT_BINARY_DIR}/fhdrlConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fhdrl)

@@ -142,6 +142,12 @@ int main(int argc, char** argv) {
     } else {
       start = fhdrl::default_start_pose(map.grid, config, seed);
     }
+    if (controller == "td3" && weights.empty()) {
+      // The shipped actor, wherever the app is run from: the source tree, else the installed data.
+      weights = fhdrl::default_weights_path(FHDRL_DATA_DIR);
+      const std::string installed = std::string(FHDRL_INSTALLED_DATA_DIR) + "/weights/td3_actor.safetensors";
+      if (!std::filesystem::exists(weights) && std::filesystem::exists(installed)) weights = installed;
+    }
     auto local_controller = fhdrl::make_controller(controller, config, weights);
     fhdrl::ExplorationTrial trial(map.grid, config, start, seed, std::move(local_controller));
 

@@ -5,11 +5,21 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace fhdrl {
 
-/// "classical" (RegulatedPurePursuit with config.controller) or "td3" (the policy in `weights`, or
-/// the shipped actor when empty). Throws ParameterError for another name, FileError/FormatError for bad weights.
+/// File name of the shipped TD3 actor inside the project's weights/ folder.
+inline constexpr const char* kShippedTd3Weights = "td3_actor.safetensors";
+
+/// The shipped actor for a data folder: `data_dir`/../weights/td3_actor.safetensors (the project's
+/// layout: data/ and weights/ side by side). Apps pass their FHDRL_DATA_DIR; no file check here.
+std::string default_weights_path(const std::string& data_dir);
+
+/// "classical" (RegulatedPurePursuit with config.controller) or "td3" (the TD3 policy controller
+/// with the actor in `weights`). An empty `weights` for "td3" falls back to the first existing
+/// of default_weights_path($FHDRL_DATA_DIR) and ./weights/td3_actor.safetensors (FileError listing
+/// both when neither exists). Throws ParameterError for another name, FileError/FormatError for bad weights.
 std::unique_ptr<Controller> make_controller(const std::string& name, const ExplorationConfig& config,
                                             const std::string& weights = {});
 

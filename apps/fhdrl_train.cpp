@@ -1,0 +1,60 @@
+// fhdrl_train: trains the TD3 navigation policy on NavEnv, or evaluates a trained actor.
+#include <fhdrl/control/policy_observation.hpp>
+#include <fhdrl/core/error.hpp>
+#include <fhdrl/exploration/td3_training.hpp>
+#include <fhdrl/io/map_io.hpp>
+#include <fhdrl/nn/mlp_io.hpp>
+
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+#include <sstream>
+
+int main(int argc, char** argv) {
+  CLI::App app{"Train the FH-DRL TD3 local-navigation policy, or evaluate a trained actor"};
+  std::string config_path, out_path, resume_dir, eval_path;
+  std::int64_t steps = 0;
+  std::uint64_t seed = 0;
+  int episodes = 200;
+  int dynamic_obstacles = -1;
+  app.add_option("--config", config_path, "training YAML (configs/td3.yaml)")->check(CLI::ExistingFile);
+  app.add_option("--steps", steps, "environment steps (overrides training.total_steps)");
+  auto* seed_opt = app.add_option("--seed", seed, "seed of the run, or of the evaluation episodes");
+  app.add_option("--out", out_path, "where the trained actor goes (weights/NAME.safetensors)");
+  app.add_option("--resume", resume_dir, "checkpoint dir to continue training from")->check(CLI::ExistingDirectory);
+  app.add_option("--eval", eval_path, "evaluate this actor instead of training")->check(CLI::ExistingFile);
+  app.add_option("--episodes", episodes, "evaluation episodes")->check(CLI::PositiveNumber);
+  app.add_option("--dynamic-obstacles", dynamic_obstacles, "dynamic obstacle count (overrides the config)")
+      ->check(CLI::NonNegativeNumber);
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    fhdrl::Td3TrainingConfig config;
+    if (!config_path.empty()) config = fhdrl::load_td3_training_config(config_path);
+    if (steps > 0) config.total_steps = steps;
+    if (dynamic_obstacles >= 0) config.env.sim.obstacles.count = dynamic_obstacles;
+
+    if (!eval_path.empty()) {
+      fhdrl::LoadedMlp loaded = fhdrl::load_mlp_with_metadata(eval_path);
+      fhdrl::PolicyObservation(config.env.observation).check_metadata(loaded.metadata, eval_path);
+      config.env.maps.clear();
+      for (const auto& p : config.map_paths) config.env.maps.push_back(fhdrl::load_map(p).grid);
+      fhdrl::NavEnv env(config.env);
+      const std::uint64_t eval_seed = seed_opt->count() ? seed : config.seed;
+      const fhdrl::EvalResult r = fhdrl::evaluate_actor(loaded.mlp, env, episodes, eval_seed);
+      std::cout << r.to_json() << std::endl;
+      return 0;
+    }
+    if (out_path.empty()) throw fhdrl::ParameterError("--out", "required when training (or pass --eval W)");
+    if (seed_opt->count()) config.seed = seed;
+    std::ostringstream command;
+    for (int i = 0; i < argc; ++i) command << (i ? " " : "") << argv[i];
+    fhdrl::TrainingOutputs outputs{out_path, resume_dir, command.str()};
+    const fhdrl::EvalResult r = fhdrl::train_td3(config, outputs, std::cout);
+    std::cout << r.to_json() << std::endl;
+    return 0;
+  } catch (const fhdrl::Error& e) {
+    std::cerr << "fhdrl_train: " << e.what() << "\n";
+    return 2;
+  }
+}

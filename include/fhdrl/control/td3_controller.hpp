@@ -1,0 +1,103 @@
+#pragma once
+/// The TD3 policy as a local controller: the trained actor drives towards a look-ahead point of the
+/// global path (or the path's end, the frontier goal itself as in the paper), acting once per lidar
+/// scan period and holding its command in between, behind a costmap safety filter.
+#include <fhdrl/control/collision_checker.hpp>
+#include <fhdrl/control/controller.hpp>
+#include <fhdrl/control/policy_observation.hpp>
+#include <fhdrl/nn/mlp.hpp>
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace fhdrl {
+
+struct Td3ControllerConfig {
+  enum class GoalMode {
+    Carrot,    ///< a point `lookahead` metres further along the A* path (default)
+    Frontier,  ///< the path's last point, the frontier goal, as in the paper
+  };
+  PolicyObservationConfig observation;  ///< must match the weights' metadata
+  GoalMode goal_mode = GoalMode::Carrot;
+  double lookahead = 1.2;         ///< metres along the path, Carrot mode
+  /// Carrot mode with a costmap: the carrot is pulled back along the path (in 0.1 m steps, down to
+  /// min_lookahead) until the straight segment robot -> carrot stays out of inscribed and lethal
+  /// cells. The policy steers straight at its goal, so a carrot behind a wall corner makes it cut
+  /// the corner; a visible carrot keeps it on the planned side.
+  bool visible_carrot = true;
+  double min_lookahead = 0.5;     ///< metres
+  double goal_tolerance = 0.25;   ///< metres from the path end for GoalReached
+  /// Rotate in place (v = 0) instead of asking the policy when the goal bearing exceeds this,
+  /// radians (0 disables), if the circumscribed disc is clear of the costmap's inscribed band. The policy never reverses, so at a sharp turn of the path it swings wide
+  /// and can overshoot a side passage; the planner then reroutes it round a loop of the maze.
+  double rotate_to_heading_angle = 0.9;
+  double rotate_to_heading_omega = 1.5;  ///< rad/s, the largest in-place turn rate
+  double action_period = 0.2;     ///< seconds: one action per 5 Hz scan, as in training
+  /// Reject a command whose arc, driven for safety_horizon_s (at most safety_distance metres),
+  /// enters an inscribed or lethal costmap cell (CollisionChecker::trajectory_collides); send the
+  /// rotation alone instead where the circumscribed disc is clear, else stop.
+  bool safety_filter = true;
+  double safety_horizon_s = 0.6;  ///< seconds
+  double safety_distance = 0.25;  ///< metres
+  CollisionCheckConfig collision;
+
+  /// Throws ParameterError naming the field and the bad value.
+  void validate() const;
+};
+
+/// "carrot" | "frontier"; throws ParameterError(field) for another name.
+Td3ControllerConfig::GoalMode parse_goal_mode(const std::string& name, const std::string& field);
+
+class Td3Controller : public Controller {
+ public:
+  /// Takes a loaded actor and its file's metadata (`source` names the file in errors). Throws
+  /// FormatError when the metadata or the actor's sizes do not match config.observation
+  /// (input obs_dim(), output 2), ParameterError for a bad config.
+  Td3Controller(Mlp actor, const std::map<std::string, std::string>& metadata, const Td3ControllerConfig& config,
+                const std::string& source);
+
+  /// Loads the actor with load_mlp_with_metadata; throws FileError / FormatError naming the file.
+  static std::unique_ptr<Td3Controller> from_file(const std::string& path, const Td3ControllerConfig& config = {});
+
+  std::string name() const override { return "td3_policy"; }
+  /// Path in the map frame, metres; the last point is the goal.
+  void set_path(const Path& path) override;
+  /// One control step; command in the robot frame (m/s, rad/s). Needs in.scan (Blocked without).
+  ControlOutput compute(const ControlInput& in) override;
+  void reset() override;
+  /// The goal the policy steers at now (map frame, metres): carrot or path end per goal_mode.
+  Vec2 choose_goal(const Vec2& robot, const Costmap* costmap);
+
+  const Td3ControllerConfig& config() const { return config_; }
+  /// The point the policy was last steered at, map frame, metres.
+  Vec2 last_goal() const { return last_goal_; }
+  /// The command the policy itself chose at its last action (before the safety filter), robot frame.
+  Twist policy_command() const { return policy_command_; }
+  /// Actions the policy took since reset(); the filter's interventions since reset().
+  std::int64_t actions() const { return actions_; }
+  std::int64_t interventions() const { return interventions_; }
+  /// Actions that rotated in place instead of querying the policy since reset().
+  std::int64_t rotations() const { return rotations_; }
+
+ private:
+  Td3ControllerConfig config_;
+  Mlp actor_;
+  PolicyObservation observation_;
+  CollisionChecker checker_;
+  Path path_;
+  std::size_t segment_ = 0;
+  std::vector<float> obs_;
+  float action_[2] = {0.0f, 0.0f};
+  std::int64_t last_bucket_ = -1;
+  Twist policy_command_;
+  Twist sent_command_;
+  Vec2 last_goal_{0.0, 0.0};
+  std::int64_t actions_ = 0;
+  std::int64_t interventions_ = 0;
+  std::int64_t rotations_ = 0;
+};
+
+}  // namespace fhdrl

@@ -1,0 +1,127 @@
+#include <fhdrl/control/policy_observation.hpp>
+#include <fhdrl/core/error.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+namespace fhdrl {
+namespace {
+
+constexpr const char* kObsVersion = "1";
+constexpr const char* kObsLayout = "min_pooled_lidar[sectors],goal_distance,goal_angle,prev_v,prev_omega";
+constexpr const char* kRangeScaling = "min(range,range_max)/range_max; no return or empty sector -> 1";
+constexpr const char* kGoalEncoding =
+    "min(d,goal_distance_max)/goal_distance_max; atan2(goal in robot frame, REP-103)/pi";
+constexpr const char* kActionScaling = "v=(a0+1)/2*max_v; omega=a1*max_omega; a=tanh outputs clipped to [-1,1]";
+
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+float clip_unit(float a) { return std::min(1.0f, std::max(-1.0f, a)); }
+
+}  // namespace
+
+void PolicyObservationConfig::validate() const {
+  require(sectors >= 1 && sectors <= 360, "observation.sectors", "in [1, 360]", sectors);
+  require(std::isfinite(range_max) && range_max > 0.0, "observation.range_max", "> 0 metres", range_max);
+  require(std::isfinite(goal_distance_max) && goal_distance_max > 0.0, "observation.goal_distance_max",
+          "> 0 metres", goal_distance_max);
+  require(std::isfinite(max_v) && max_v > 0.0, "observation.max_v", "> 0 m/s", max_v);
+  require(std::isfinite(max_omega) && max_omega > 0.0, "observation.max_omega", "> 0 rad/s", max_omega);
+}
+
+PolicyObservation::PolicyObservation(const PolicyObservationConfig& config) : config_(config) { config_.validate(); }
+
+void PolicyObservation::update_sector_table(const LaserScan& scan) {
+  const bool same = beam_sector_.size() == scan.size() && cached_angle_min_ == scan.angle_min &&
+                    cached_increment_ == scan.angle_increment;
+  if (same) return;
+  beam_sector_.resize(scan.size());
+  const double width = 2.0 * M_PI / config_.sectors;
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    // Shift by half a sector so sector 0 is centred on the robot's heading; the small epsilon keeps
+    // a beam exactly on a boundary (e.g. 7.5 deg with 24 sectors) deterministic across platforms.
+    double a = std::fmod(scan.angle(i) + 0.5 * width + 1e-9, 2.0 * M_PI);
+    if (a < 0.0) a += 2.0 * M_PI;
+    beam_sector_[i] = std::min(config_.sectors - 1, static_cast<int>(a / width));
+  }
+  cached_angle_min_ = scan.angle_min;
+  cached_increment_ = scan.angle_increment;
+}
+
+void PolicyObservation::pool_scan(const LaserScan& scan, float* out) {
+  update_sector_table(scan);
+  std::fill(out, out + config_.sectors, 1.0f);
+  const float scale = static_cast<float>(1.0 / config_.range_max);
+  for (std::size_t i = 0; i < scan.size(); ++i) {
+    const float r = scan.ranges[i];
+    if (!LaserScan::is_hit(r)) continue;
+    const float v = std::min(1.0f, std::max(0.0f, r * scale));
+    float& slot = out[beam_sector_[i]];
+    slot = std::min(slot, v);
+  }
+}
+
+void PolicyObservation::build(const LaserScan& scan, const Pose2& robot, const Vec2& goal,
+                              const Twist& previous_command, float* out) {
+  pool_scan(scan, out);
+  const Vec2 delta = goal - robot.position();
+  const double distance = delta.norm();
+  const double angle = distance > 0.0 ? wrap_angle(std::atan2(delta.y(), delta.x()) - robot.yaw) : 0.0;
+  const int s = config_.sectors;
+  out[s] = static_cast<float>(std::min(distance, config_.goal_distance_max) / config_.goal_distance_max);
+  out[s + 1] = static_cast<float>(angle / M_PI);
+  out[s + 2] = static_cast<float>(std::clamp(previous_command.v / config_.max_v, 0.0, 1.0));
+  out[s + 3] = static_cast<float>(std::clamp(previous_command.omega / config_.max_omega, -1.0, 1.0));
+}
+
+Twist PolicyObservation::action_to_command(const float* action) const {
+  const double a0 = clip_unit(action[0]);
+  const double a1 = clip_unit(action[1]);
+  return {(a0 + 1.0) * 0.5 * config_.max_v, a1 * config_.max_omega};
+}
+
+double PolicyObservation::min_range(const LaserScan& scan) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const float r : scan.ranges)
+    if (LaserScan::is_hit(r)) best = std::min(best, static_cast<double>(r));
+  return best;
+}
+
+std::map<std::string, std::string> PolicyObservation::metadata(int beams) const {
+  return {
+      {kObsVersionKey, kObsVersion},
+      {kObsLayoutKey, kObsLayout},
+      {kObsSectorsKey, std::to_string(config_.sectors)},
+      {kObsBeamsKey, std::to_string(beams)},
+      {kObsRangeMaxKey, number(config_.range_max)},
+      {kObsRangeScalingKey, kRangeScaling},
+      {kObsGoalDistanceMaxKey, number(config_.goal_distance_max)},
+      {kObsGoalEncodingKey, kGoalEncoding},
+      {kActionMaxVKey, number(config_.max_v)},
+      {kActionMaxOmegaKey, number(config_.max_omega)},
+      {kActionScalingKey, kActionScaling},
+  };
+}
+
+void PolicyObservation::check_metadata(const std::map<std::string, std::string>& metadata,
+                                       const std::string& path) const {
+  const auto expected = this->metadata();
+  for (const auto& [key, value] : expected) {
+    if (key == kObsBeamsKey) continue;  // pooling adapts to any beam count
+    const auto it = metadata.find(key);
+    if (it == metadata.end())
+      throw FormatError(path, "weights metadata lacks '" + std::string(key) +
+                                  "': not an fhdrl TD3 actor for this observation layout");
+    if (it->second != value)
+      throw FormatError(path, "weights metadata '" + std::string(key) + "' is '" + it->second +
+                                  "' but this controller's observation expects '" + value + "'");
+  }
+}
+
+}  // namespace fhdrl

@@ -1,0 +1,141 @@
+#include <fhdrl/control/td3_controller.hpp>
+#include <fhdrl/core/error.hpp>
+#include <fhdrl/nn/mlp_io.hpp>
+#include <fhdrl/planning/path_utils.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace fhdrl {
+
+void Td3ControllerConfig::validate() const {
+  observation.validate();
+  require(std::isfinite(lookahead) && lookahead > 0.0, "td3_controller.lookahead", "> 0 metres", lookahead);
+  require(std::isfinite(min_lookahead) && min_lookahead > 0.0 && min_lookahead <= lookahead,
+          "td3_controller.min_lookahead", "in (0, lookahead] metres", min_lookahead);
+  require(std::isfinite(goal_tolerance) && goal_tolerance > 0.0, "td3_controller.goal_tolerance", "> 0 metres",
+          goal_tolerance);
+  require(std::isfinite(action_period) && action_period > 0.0, "td3_controller.action_period", "> 0 seconds",
+          action_period);
+  require(std::isfinite(rotate_to_heading_angle) && rotate_to_heading_angle >= 0.0,
+          "td3_controller.rotate_to_heading_angle", ">= 0 radians", rotate_to_heading_angle);
+  require(std::isfinite(rotate_to_heading_omega) && rotate_to_heading_omega > 0.0,
+          "td3_controller.rotate_to_heading_omega", "> 0 rad/s", rotate_to_heading_omega);
+  require(std::isfinite(safety_horizon_s) && safety_horizon_s > 0.0, "td3_controller.safety_horizon_s",
+          "> 0 seconds", safety_horizon_s);
+  require(std::isfinite(safety_distance) && safety_distance > 0.0, "td3_controller.safety_distance", "> 0 metres",
+          safety_distance);
+  collision.validate();
+}
+
+Td3ControllerConfig::GoalMode parse_goal_mode(const std::string& name, const std::string& field) {
+  if (name == "carrot") return Td3ControllerConfig::GoalMode::Carrot;
+  if (name == "frontier") return Td3ControllerConfig::GoalMode::Frontier;
+  throw ParameterError(field, "unknown goal mode '" + name + "'; valid: carrot, frontier");
+}
+
+namespace {
+
+const Td3ControllerConfig& validated(const Td3ControllerConfig& c) {
+  c.validate();
+  return c;
+}
+
+}  // namespace
+
+Td3Controller::Td3Controller(Mlp actor, const std::map<std::string, std::string>& metadata,
+                             const Td3ControllerConfig& config, const std::string& source)
+    : config_(validated(config)),
+      actor_(std::move(actor)),
+      observation_(config_.observation),
+      checker_(config_.collision) {
+  observation_.check_metadata(metadata, source);
+  if (actor_.input_size() != observation_.obs_dim() || actor_.output_size() != 2)
+    throw FormatError(source, "actor has " + std::to_string(actor_.input_size()) + " inputs and " +
+                                  std::to_string(actor_.output_size()) + " outputs; the observation needs " +
+                                  std::to_string(observation_.obs_dim()) + " inputs and 2 outputs (v, omega)");
+  obs_.assign(static_cast<std::size_t>(observation_.obs_dim()), 0.0f);
+}
+
+std::unique_ptr<Td3Controller> Td3Controller::from_file(const std::string& path, const Td3ControllerConfig& config) {
+  LoadedMlp loaded = load_mlp_with_metadata(path);
+  return std::make_unique<Td3Controller>(std::move(loaded.mlp), loaded.metadata, config, path);
+}
+
+void Td3Controller::set_path(const Path& path) {
+  path_ = path;
+  segment_ = 0;
+  // A new plan is a new goal: act on the next control step instead of holding the old command.
+  last_bucket_ = -1;
+}
+
+Vec2 Td3Controller::choose_goal(const Vec2& robot, const Costmap* costmap) {
+  if (path_.empty()) return robot;
+  if (config_.goal_mode == Td3ControllerConfig::GoalMode::Frontier) return path_.back();
+  // Searching a few segments ahead of the last projection keeps progress monotone on looping paths.
+  segment_ = project_onto_path(path_, robot, segment_, 8).segment;
+  if (costmap == nullptr || !config_.visible_carrot) return carrot_point(path_, robot, config_.lookahead, segment_).point;
+  for (double l = config_.lookahead; l > config_.min_lookahead + 1e-9; l -= 0.1) {
+    const CarrotPoint c = carrot_point(path_, robot, l, segment_);
+    if (segment_clear(*costmap, robot, c.point, Costmap::kInscribed)) return c.point;
+  }
+  return carrot_point(path_, robot, config_.min_lookahead, segment_).point;
+}
+
+void Td3Controller::reset() {
+  path_.clear();
+  segment_ = 0;
+  last_bucket_ = -1;
+  policy_command_ = sent_command_ = {};
+  actions_ = interventions_ = rotations_ = 0;
+}
+
+ControlOutput Td3Controller::compute(const ControlInput& in) {
+  ControlOutput out;
+  if (path_.empty() || in.scan == nullptr) {
+    out.status = ControlOutput::Status::Blocked;  // nothing to follow or nothing seen: stop
+    sent_command_ = {};
+    return out;
+  }
+  const Vec2 robot = in.pose.position();
+  if ((path_.back() - robot).norm() < config_.goal_tolerance) {
+    out.status = ControlOutput::Status::GoalReached;
+    sent_command_ = {};
+    last_bucket_ = -1;
+    return out;
+  }
+  // Act once per scan period, on the first control step after a scan, as the policy was trained.
+  const auto bucket = static_cast<std::int64_t>(std::floor(in.time / config_.action_period + 1e-6));
+  if (bucket != last_bucket_) {
+    last_bucket_ = bucket;
+    last_goal_ = choose_goal(robot, in.costmap);
+    const Vec2 to_goal = last_goal_ - robot;
+    const double bearing = wrap_angle(std::atan2(to_goal.y(), to_goal.x()) - in.pose.yaw);
+    // Only where the circumscribed disc is clear: the box footprint's corners sweep that disc when
+    // turning on the spot, and the policy drives closer to walls than the disc.
+    const bool may_rotate = in.costmap == nullptr || !checker_.in_collision(*in.costmap, robot);
+    if (config_.rotate_to_heading_angle > 0.0 && std::abs(bearing) > config_.rotate_to_heading_angle && may_rotate) {
+      const double omega = std::min(config_.rotate_to_heading_omega, config_.observation.max_omega);
+      policy_command_ = {0.0, std::clamp(2.0 * bearing, -omega, omega)};
+      ++rotations_;
+    } else {
+      observation_.build(*in.scan, in.pose, last_goal_, sent_command_, obs_.data());
+      actor_.forward(obs_.data(), action_);
+      policy_command_ = observation_.action_to_command(action_);
+      ++actions_;
+    }
+  }
+  out.command = policy_command_;
+  if (config_.safety_filter && in.costmap != nullptr &&
+      checker_.trajectory_collides(*in.costmap, in.pose, out.command, config_.safety_horizon_s,
+                                   config_.safety_distance)) {
+    ++interventions_;
+    out.status = ControlOutput::Status::Blocked;
+    const Twist turn{0.0, out.command.omega};
+    out.command = checker_.in_collision(*in.costmap, robot) ? Twist{} : turn;
+  }
+  sent_command_ = out.command;
+  return out;
+}
+
+}  // namespace fhdrl

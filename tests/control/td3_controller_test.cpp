@@ -1,0 +1,292 @@
+#include <fhdrl/control/policy_observation.hpp>
+#include <fhdrl/control/td3_controller.hpp>
+#include <fhdrl/core/ascii_grid.hpp>
+#include <fhdrl/core/error.hpp>
+#include <fhdrl/nn/mlp_io.hpp>
+#include <fhdrl/planning/path_utils.hpp>
+
+#include "control/control_test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+namespace fhdrl {
+namespace {
+
+LaserScan empty_scan() {
+  LaserScan s;
+  s.angle_min = 0.0;
+  s.angle_increment = 2.0 * M_PI / 360.0;
+  s.ranges.assign(360, LaserScan::kNoHit);
+  return s;
+}
+
+TEST(PolicyObservation, MinPoolsBeamsIntoSectorsCentredOnTheHeading) {
+  PolicyObservation builder;  // 24 sectors of 15 deg, sector 0 covers [-7.5, 7.5) deg
+  LaserScan scan = empty_scan();
+  scan.ranges[7] = 3.0f;     // 7 deg -> sector 0
+  scan.ranges[8] = 2.0f;     // 8 deg -> sector 1
+  scan.ranges[10] = 1.75f;   // sector 1, the smaller of the two
+  scan.ranges[352] = 0.7f;   // -8 deg -> sector 23 (right of the heading)
+  scan.ranges[100] = 10.0f;  // beyond range_max: clipped to 1
+  float out[24];
+  builder.pool_scan(scan, out);
+  EXPECT_FLOAT_EQ(out[0], 3.0f / 3.5f);
+  EXPECT_FLOAT_EQ(out[1], 1.75f / 3.5f);
+  EXPECT_FLOAT_EQ(out[23], 0.2f);
+  EXPECT_FLOAT_EQ(out[7], 1.0f);  // 100 deg -> sector 7
+  for (int k : {2, 3, 6, 8, 12, 22}) EXPECT_FLOAT_EQ(out[k], 1.0f) << k;
+}
+
+TEST(PolicyObservation, PoolsAScanWithFewerBeamsByAngle) {
+  PolicyObservationConfig c;
+  c.sectors = 4;  // 90 deg sectors centred on 0, 90, 180, 270 deg
+  PolicyObservation builder(c);
+  LaserScan scan;
+  scan.angle_min = -M_PI;  // beams at -180, -90, 0, 90 deg
+  scan.angle_increment = M_PI / 2.0;
+  scan.ranges = {0.35f, 1.75f, LaserScan::kNoHit, 3.5f};
+  float out[4];
+  builder.pool_scan(scan, out);
+  EXPECT_FLOAT_EQ(out[0], 1.0f);   // 0 deg: no return
+  EXPECT_FLOAT_EQ(out[1], 1.0f);   // 90 deg: 3.5 / 3.5
+  EXPECT_FLOAT_EQ(out[2], 0.1f);   // 180 deg
+  EXPECT_FLOAT_EQ(out[3], 0.5f);   // 270 deg = -90 deg
+}
+
+TEST(PolicyObservation, GoalAndPreviousCommandEncoding) {
+  PolicyObservation builder;
+  const LaserScan scan = empty_scan();
+  float obs[28];
+  // Facing +y at (1, 1): a goal at (0, 1) lies 1 m to the robot's left (REP-103: +pi/2).
+  builder.build(scan, Pose2{1.0, 1.0, M_PI / 2}, Vec2(0.0, 1.0), Twist{0.13, -0.91}, obs);
+  EXPECT_FLOAT_EQ(obs[24], 0.2f);  // 1 m / 5 m
+  EXPECT_NEAR(obs[25], 0.5f, 1e-6);
+  EXPECT_FLOAT_EQ(obs[26], 0.5f);   // 0.13 / 0.26
+  EXPECT_FLOAT_EQ(obs[27], -0.5f);  // -0.91 / 1.82
+  // A goal to the right is negative; beyond 5 m the distance saturates at 1.
+  builder.build(scan, Pose2{0.0, 0.0, 0.0}, Vec2(6.0, -6.0), Twist{}, obs);
+  EXPECT_FLOAT_EQ(obs[24], 1.0f);
+  EXPECT_NEAR(obs[25], -0.25f, 1e-6);
+}
+
+TEST(PolicyObservation, ActionScalingAndClipping) {
+  PolicyObservation builder;
+  const float a[2] = {-1.0f, 0.5f};
+  Twist t = builder.action_to_command(a);
+  EXPECT_DOUBLE_EQ(t.v, 0.0);
+  EXPECT_NEAR(t.omega, 0.91, 1e-7);
+  const float b[2] = {3.0f, -2.0f};
+  t = builder.action_to_command(b);
+  EXPECT_DOUBLE_EQ(t.v, 0.26);
+  EXPECT_DOUBLE_EQ(t.omega, -1.82);
+}
+
+TEST(PolicyObservation, MetadataCheckNamesTheMismatchedKey) {
+  PolicyObservation builder;
+  auto meta = builder.metadata();
+  EXPECT_NO_THROW(builder.check_metadata(meta, "a.safetensors"));
+  meta[kObsSectorsKey] = "40";
+  try {
+    builder.check_metadata(meta, "a.safetensors");
+    FAIL();
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("fhdrl.obs.sectors"), std::string::npos) << e.what();
+    EXPECT_EQ(e.path(), "a.safetensors");
+  }
+  meta = builder.metadata();
+  meta.erase(kActionMaxOmegaKey);
+  EXPECT_THROW(builder.check_metadata(meta, "a.safetensors"), FormatError);
+}
+
+// One tanh layer: a0 = tanh(5) (nearly full speed), a1 = tanh(3 * goal angle / pi).
+Mlp steering_actor(int obs_dim = 28) {
+  Mlp net({obs_dim, 2}, {Activation::tanh()});
+  net.layer(0).bias(0) = 5.0f;
+  if (obs_dim >= 26) net.layer(0).weight(1, 25) = 3.0f;
+  return net;
+}
+
+std::string save_actor(const Mlp& net, const std::string& name, std::map<std::string, std::string> meta) {
+  const std::string path = ::testing::TempDir() + "/" + name;
+  save_mlp(net, path, std::move(meta));
+  return path;
+}
+
+TEST(Td3Controller, LoadsAMatchingActorAndRefusesMismatches) {
+  const auto meta = PolicyObservation().metadata();
+  const std::string good = save_actor(steering_actor(), "td3_good.safetensors", meta);
+  EXPECT_EQ(Td3Controller::from_file(good)->name(), "td3_policy");
+
+  auto other = meta;
+  other[kObsSectorsKey] = "40";
+  const std::string bad_meta = save_actor(steering_actor(), "td3_bad_meta.safetensors", other);
+  EXPECT_THROW(Td3Controller::from_file(bad_meta), FormatError);
+
+  const std::string bare = save_actor(steering_actor(), "td3_bare.safetensors", {});
+  EXPECT_THROW(Td3Controller::from_file(bare), FormatError);
+
+  const std::string wrong_size = save_actor(steering_actor(30), "td3_wrong_size.safetensors", meta);
+  try {
+    Td3Controller::from_file(wrong_size);
+    FAIL();
+  } catch (const FormatError& e) {
+    EXPECT_EQ(e.path(), wrong_size);
+  }
+  EXPECT_THROW(Td3Controller::from_file(::testing::TempDir() + "/missing.safetensors"), FileError);
+}
+
+struct ControllerFixture : ::testing::Test {
+  Td3Controller make(const Td3ControllerConfig& c = {}) {
+    return Td3Controller(steering_actor(), PolicyObservation(c.observation).metadata(), c, "steering");
+  }
+  LaserScan scan = empty_scan();
+};
+
+TEST_F(ControllerFixture, ActsOncePerScanPeriodAndHoldsTheCommand) {
+  Td3ControllerConfig c;
+  c.rotate_to_heading_angle = 0.0;  // the policy itself at every bearing
+  Td3Controller ctrl = make(c);
+  ctrl.set_path({Vec2(0, 0), Vec2(0, 5)});  // straight along +y
+  ControlInput in;
+  in.scan = &scan;
+  in.pose = Pose2{0.0, 0.0, 0.0};  // the goal is to the left
+  in.time = 0.0;
+  const ControlOutput first = ctrl.compute(in);
+  EXPECT_EQ(first.status, ControlOutput::Status::Running);
+  EXPECT_GT(first.command.omega, 0.5);
+  EXPECT_NEAR(first.command.v, 0.5 * (std::tanh(5.0) + 1.0) * 0.26, 1e-6);
+  in.pose.yaw = M_PI;  // now the goal is to the right, but the scan period has not passed
+  in.time = 0.05;
+  EXPECT_DOUBLE_EQ(ctrl.compute(in).command.omega, first.command.omega);
+  in.time = 0.15;
+  EXPECT_DOUBLE_EQ(ctrl.compute(in).command.omega, first.command.omega);
+  EXPECT_EQ(ctrl.actions(), 1);
+  in.time = 0.2;
+  EXPECT_LT(ctrl.compute(in).command.omega, -0.5);
+  EXPECT_EQ(ctrl.actions(), 2);
+}
+
+TEST_F(ControllerFixture, RotatesInPlaceTowardsAGoalFarOffHeading) {
+  Td3Controller ctrl = make();  // rotate_to_heading_angle 0.9 rad
+  ctrl.set_path({Vec2(0, 0), Vec2(0, 5)});
+  ControlInput in;
+  in.scan = &scan;
+  in.pose = Pose2{0.0, 0.0, 0.0};  // bearing +pi/2
+  ControlOutput out = ctrl.compute(in);
+  EXPECT_DOUBLE_EQ(out.command.v, 0.0);
+  EXPECT_DOUBLE_EQ(out.command.omega, 1.5);  // 2 * pi/2 clamped to rotate_to_heading_omega
+  EXPECT_EQ(ctrl.rotations(), 1);
+  EXPECT_EQ(ctrl.actions(), 0);
+  in.pose.yaw = M_PI / 2 - 0.5;  // bearing 0.5 rad: the policy drives
+  in.time = 0.2;
+  out = ctrl.compute(in);
+  EXPECT_GT(out.command.v, 0.2);
+  EXPECT_EQ(ctrl.actions(), 1);
+}
+
+TEST_F(ControllerFixture, CarrotAndFrontierGoalModes) {
+  Td3Controller carrot = make();
+  carrot.set_path({Vec2(0, 0), Vec2(5, 0)});
+  ControlInput in;
+  in.scan = &scan;
+  in.pose = Pose2{1.0, 0.5, 0.0};
+  carrot.compute(in);
+  EXPECT_NEAR(carrot.last_goal().x(), 2.2, 1e-9);  // projection (1, 0) + 1.2 m
+  EXPECT_NEAR(carrot.last_goal().y(), 0.0, 1e-9);
+
+  Td3ControllerConfig c;
+  c.goal_mode = parse_goal_mode("frontier", "goal_mode");
+  Td3Controller frontier = make(c);
+  frontier.set_path({Vec2(0, 0), Vec2(5, 0)});
+  frontier.compute(in);
+  EXPECT_EQ(frontier.last_goal(), Vec2(5, 0));
+  EXPECT_THROW(parse_goal_mode("nearest", "goal_mode"), ParameterError);
+}
+
+TEST_F(ControllerFixture, GoalReachedWithinToleranceAndBlockedWithoutPathOrScan) {
+  Td3Controller ctrl = make();
+  ControlInput in;
+  in.scan = &scan;
+  EXPECT_EQ(ctrl.compute(in).status, ControlOutput::Status::Blocked);  // no path yet
+  ctrl.set_path({Vec2(0, 0), Vec2(1, 0)});
+  in.pose = Pose2{0.8, 0.0, 0.0};  // 0.2 m from the end, tolerance 0.25
+  const ControlOutput out = ctrl.compute(in);
+  EXPECT_EQ(out.status, ControlOutput::Status::GoalReached);
+  EXPECT_DOUBLE_EQ(out.command.v, 0.0);
+  in.pose.x = 0.7;  // 0.3 m: still driving
+  EXPECT_EQ(ctrl.compute(in).status, ControlOutput::Status::Running);
+  in.scan = nullptr;
+  EXPECT_EQ(ctrl.compute(in).status, ControlOutput::Status::Blocked);
+}
+
+TEST_F(ControllerFixture, SafetyFilterStopsADriveIntoALethalCell) {
+  // A wall 0.35 m ahead of the robot centre; the actor drives straight at full speed.
+  const OccupancyGrid grid = grid_from_ascii(
+      "..........#\n"
+      "..........#\n"
+      "..........#\n"
+      "..........#\n"
+      "..........#\n",
+      0.05);
+  Costmap cm(grid.geometry, 0);
+  for (int y = 0; y < grid.height(); ++y)
+    for (int x = 0; x < grid.width(); ++x)
+      if (grid.is_occupied({x, y})) cm.at({x, y}) = Costmap::kLethal;
+  Td3Controller ctrl = make();
+  ctrl.set_path({Vec2(0.175, 0.125), Vec2(3.0, 0.125)});  // goal straight ahead: omega ~ 0
+  ControlInput in;
+  in.scan = &scan;
+  in.costmap = &cm;
+  in.pose = Pose2{0.175, 0.125, 0.0};  // 0.325 m from the wall's face at x = 0.5
+  const ControlOutput out = ctrl.compute(in);
+  EXPECT_EQ(out.status, ControlOutput::Status::Blocked);
+  EXPECT_DOUBLE_EQ(out.command.v, 0.0);
+  EXPECT_GT(ctrl.policy_command().v, 0.2);
+  EXPECT_EQ(ctrl.interventions(), 1);
+  // Without the filter the policy's command goes through.
+  Td3ControllerConfig c;
+  c.safety_filter = false;
+  Td3Controller raw = make(c);
+  raw.set_path({Vec2(0.175, 0.125), Vec2(3.0, 0.125)});
+  EXPECT_GT(raw.compute(in).command.v, 0.2);
+}
+
+TEST_F(ControllerFixture, VisibleCarrotDoesNotCutACorner) {
+  // An L-shaped path around a block whose lower-left corner is at (0.5, 0.5) m.
+  GridGeometry g;
+  g.width = g.height = 40;
+  OccupancyGrid grid(g, OccupancyGrid::kFree);
+  for (int y = 10; y < 40; ++y)
+    for (int x = 10; x < 25; ++x) grid.at({x, y}) = OccupancyGrid::kOccupied;
+  const Costmap cm = test::inflate_for_test(grid);
+  const Path path = {Vec2(0.25, 0.25), Vec2(1.5, 0.25), Vec2(1.5, 1.75)};
+  Td3Controller ctrl = make();
+  ctrl.set_path(path);
+  const Vec2 robot(0.6, 0.25);
+  // 1.2 m ahead lies 0.3 m up the second leg; the straight line there grazes the block's inscribed
+  // band, and pulling back in 0.1 m steps first clears it at the corner itself (0.9 m).
+  const Vec2 goal = ctrl.choose_goal(robot, &cm);
+  EXPECT_NEAR(goal.x(), 1.5, 1e-6);
+  EXPECT_NEAR(goal.y(), 0.25, 1e-6);
+  EXPECT_TRUE(segment_clear(cm, robot, goal));
+  const Vec2 blind = ctrl.choose_goal(robot, nullptr);
+  EXPECT_NEAR(blind.y(), 0.55, 1e-6);
+  EXPECT_FALSE(segment_clear(cm, robot, blind));
+}
+
+TEST(Td3ControllerConfig, ValidateNamesTheField) {
+  Td3ControllerConfig c;
+  c.lookahead = -1.0;
+  try {
+    c.validate();
+    FAIL();
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.field(), "td3_controller.lookahead");
+  }
+}
+
+}  // namespace
+}  // namespace fhdrl

@@ -1,0 +1,261 @@
+#include <fhdrl/control/td3_controller.hpp>
+#include <fhdrl/core/ascii_grid.hpp>
+#include <fhdrl/core/error.hpp>
+#include <fhdrl/exploration/controller_factory.hpp>
+#include <fhdrl/exploration/nav_env.hpp>
+#include <fhdrl/exploration/td3_training.hpp>
+#include <fhdrl/nn/mlp_io.hpp>
+#include <fhdrl/planning/inflation.hpp>
+#include <fhdrl/sim/simulation.hpp>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <vector>
+
+namespace fhdrl {
+namespace {
+
+NavEnvConfig empty_arena_config() {
+  NavEnvConfig c;
+  c.min_boxes = c.max_boxes = 0;
+  c.max_walls = 0;
+  c.sim.obstacles.count = 0;
+  return c;
+}
+
+// A hand-written goal seeker in action units: turn towards the goal, drive when roughly facing it.
+void seek_goal(const float* obs, int sectors, float* action) {
+  const float angle = obs[sectors + 1];  // goal bearing / pi, left positive
+  action[1] = std::clamp(4.0f * angle, -1.0f, 1.0f);
+  action[0] = std::abs(angle) < 0.15f ? 1.0f : -1.0f;
+}
+
+TEST(NavEnv, GoalSeekerReachesGoalsInAnEmptyArena) {
+  NavEnv env(empty_arena_config());
+  const int sectors = env.config().observation.sectors;
+  for (std::uint64_t e = 0; e < 5; ++e) {
+    const float* obs = env.reset(training_episode_seed(3, e));
+    const double d0 = env.goal_distance();
+    EXPECT_GE(d0, env.config().goal_min - 0.05);
+    EXPECT_LE(d0, env.config().goal_max + 0.05);
+    NavStep s;
+    float action[2];
+    do {
+      seek_goal(obs, sectors, action);
+      s = env.step(action);
+      obs = s.obs;
+    } while (s.outcome == EpisodeOutcome::Running);
+    EXPECT_EQ(s.outcome, EpisodeOutcome::Goal) << "episode " << e << " start distance " << d0;
+    EXPECT_TRUE(s.terminal);
+    // 0.26 m/s straight plus at most a half turn at 1.82 rad/s, with slack for acceleration limits.
+    EXPECT_LT(env.elapsed(), d0 / 0.26 + M_PI / 1.82 + 3.0);
+  }
+}
+
+TEST(NavEnv, SameSeedGivesTheSameEpisode) {
+  NavEnvConfig c;  // boxes, walls and 6 dynamic obstacles
+  auto run = [&](std::uint64_t seed) {
+    NavEnv env(c);
+    std::vector<double> rewards;
+    const float* obs = env.reset(seed);
+    Rng rng(99);
+    for (int i = 0; i < 60; ++i) {
+      float action[2] = {static_cast<float>(rng.uniform(-1, 1)), static_cast<float>(rng.uniform(-1, 1))};
+      (void)obs;
+      const NavStep s = env.step(action);
+      rewards.push_back(s.reward);
+      obs = s.obs;
+      if (s.outcome != EpisodeOutcome::Running) break;
+    }
+    rewards.push_back(env.goal().x());
+    rewards.push_back(env.goal().y());
+    return rewards;
+  };
+  const auto a = run(12345);
+  const auto b = run(12345);
+  const auto other = run(54321);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]) << i;
+  EXPECT_NE(a, other);
+}
+
+TEST(NavEnv, TrainingAndEvaluationSeedsAreDisjoint) {
+  for (std::uint64_t i = 0; i < 1000; ++i) {
+    EXPECT_EQ(training_episode_seed(1, i) & 1u, 0u);
+    EXPECT_EQ(evaluation_episode_seed(1, i) & 1u, 1u);
+  }
+  EXPECT_NE(training_episode_seed(1, 0), training_episode_seed(1, 1));
+  EXPECT_NE(training_episode_seed(1, 0), training_episode_seed(2, 0));
+}
+
+TEST(NavEnv, ArenaIsWalledAndStartsAreFree) {
+  NavEnvConfig c;
+  Rng rng(5);
+  const OccupancyGrid arena = make_arena(c, rng);
+  const int n = static_cast<int>(std::lround(c.arena_size / c.resolution)) + 2;
+  ASSERT_EQ(arena.width(), n);
+  for (int i = 0; i < n; ++i) {
+    EXPECT_TRUE(arena.is_occupied({i, 0}));
+    EXPECT_TRUE(arena.is_occupied({0, i}));
+    EXPECT_TRUE(arena.is_occupied({i, n - 1}));
+    EXPECT_TRUE(arena.is_occupied({n - 1, i}));
+  }
+  NavEnv env(c);
+  env.reset(7);
+  EXPECT_FALSE(env.simulation().in_contact());
+}
+
+TEST(NavEnv, DrivingIntoAWallEndsInACollision) {
+  NavEnv env(empty_arena_config());
+  env.reset(training_episode_seed(4, 0));
+  const float forward[2] = {1.0f, 0.0f};
+  NavStep s;
+  int steps = 0;
+  do {
+    s = env.step(forward);
+    ++steps;
+  } while (s.outcome == EpisodeOutcome::Running && steps < 1000);
+  // Straight ahead in a closed room ends at a wall unless the goal happens to lie on the way.
+  EXPECT_TRUE(s.outcome == EpisodeOutcome::Collision || s.outcome == EpisodeOutcome::Goal);
+  if (s.outcome == EpisodeOutcome::Collision) {
+    EXPECT_TRUE(s.terminal);
+    EXPECT_DOUBLE_EQ(s.reward, env.config().reward.collision_penalty);
+  }
+}
+
+// Reward terms by hand.
+TEST(Reward, PaperAlgorithm2Terms) {
+  RewardConfig c;
+  c.kind = RewardKind::Paper;
+  c.paper_scale = 1.0;
+  RewardInputs in;
+  in.goal_angle = -0.5;
+  in.omega = 1.0;
+  in.initial_distance = 3.0;
+  in.distance = 2.0;
+  in.min_range = 1.0;
+  in.collision_range = 0.22;
+  // -|-0.5| - 1^2 + 2*3/(3+2-1) = -0.5 - 1 + 1.5 = 0
+  EXPECT_NEAR(compute_reward(c, in), 0.0, 1e-12);
+  in.min_range = 0.3;  // < 1.5 * 0.22 = 0.33
+  EXPECT_NEAR(compute_reward(c, in), -50.0, 1e-12);
+  in.min_range = 1.0;
+  in.initial_distance = 0.5;
+  in.distance = 0.2;  // denominator 0.5 + 0.2 - 1 < 0: guarded at 0.1 -> 2*0.5/0.1 = 10
+  EXPECT_NEAR(compute_reward(c, in), -0.5 - 1.0 + 10.0, 1e-12);
+  in.reached = true;
+  EXPECT_DOUBLE_EQ(compute_reward(c, in), 5000.0);
+  in.collided = true;
+  EXPECT_DOUBLE_EQ(compute_reward(c, in), -2000.0);
+  c.paper_scale = 0.02;
+  EXPECT_DOUBLE_EQ(compute_reward(c, in), -40.0);
+}
+
+TEST(Reward, ProgressTerms) {
+  RewardConfig c;  // progress: 10 per m, 0.1 turn, 0.05 time, 1.0 proximity below 0.5 m
+  RewardInputs in;
+  in.previous_distance = 2.0;
+  in.distance = 1.95;
+  in.omega = 0.91;  // half of max_omega
+  in.max_omega = 1.82;
+  in.min_range = 2.0;
+  EXPECT_NEAR(compute_reward(c, in), 10 * 0.05 - 0.1 * 0.5 - 0.05, 1e-12);
+  in.min_range = 0.3;  // (0.5 - 0.3) / 0.5 = 0.4
+  EXPECT_NEAR(compute_reward(c, in), 10 * 0.05 - 0.1 * 0.5 - 0.05 - 0.4, 1e-12);
+  in.reached = true;
+  EXPECT_DOUBLE_EQ(compute_reward(c, in), c.goal_reward);
+  in.collided = true;
+  EXPECT_DOUBLE_EQ(compute_reward(c, in), c.collision_penalty);
+}
+
+TEST(Reward, DrlNavTerms) {
+  RewardConfig c;
+  c.kind = RewardKind::DrlNav;
+  RewardInputs in;
+  in.v = 0.13;
+  in.max_v = 0.26;
+  in.omega = -1.82;
+  in.max_omega = 1.82;
+  in.min_range = 0.6;
+  EXPECT_NEAR(compute_reward(c, in), 0.25 - 0.5 - 0.2, 1e-12);
+  in.reached = true;
+  EXPECT_DOUBLE_EQ(compute_reward(c, in), 100.0);
+}
+
+TEST(NavEnvConfig, ValidateNamesTheField) {
+  NavEnvConfig c;
+  c.goal_max = 0.5;  // below goal_min
+  try {
+    c.validate();
+    FAIL();
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.field(), "env.goal_max");
+  }
+  EXPECT_THROW(parse_reward_kind("fast", "reward.kind"), ParameterError);
+}
+
+TEST(ControllerFactory, BuildsTheTd3ControllerFromAWeightsFile) {
+  Mlp tiny({28, 8, 2}, {Activation::relu(), Activation::tanh()});
+  const std::string path = ::testing::TempDir() + "/factory_td3.safetensors";
+  save_mlp(tiny, path, PolicyObservation().metadata());
+  const ExplorationConfig config;
+  EXPECT_EQ(make_controller("td3", config, path)->name(), "td3_policy");
+  EXPECT_THROW(make_controller("td3", config, ::testing::TempDir() + "/none.safetensors"), FileError);
+  EXPECT_THROW(make_controller("dwa", config), ParameterError);
+  const auto names = controller_names();
+  EXPECT_NE(std::find(names.begin(), names.end(), "td3"), names.end());
+  EXPECT_EQ(default_weights_path("/a/data"), "/a/weights/td3_actor.safetensors");
+}
+
+// The shipped policy on a straight 1.3 m wide corridor: reaches a goal 3 m ahead without touching
+// a wall and without circling (the known failure of trained TD3 navigators).
+TEST(Td3Policy, DrivesAlongACorridorWithoutCollision) {
+  std::string weights;
+  if (const char* w = std::getenv("FHDRL_TD3_WEIGHTS")) weights = w;
+  else if (const char* d = std::getenv("FHDRL_DATA_DIR")) weights = default_weights_path(d);
+  if (weights.empty() || !std::filesystem::exists(weights)) GTEST_SKIP() << "no shipped TD3 weights at " << weights;
+
+  GridGeometry g;
+  g.width = 110;  // 5.5 m
+  g.height = 26;  // 1.3 m, walls included
+  OccupancyGrid grid(g, OccupancyGrid::kFree);
+  for (int x = 0; x < g.width; ++x) grid.at({x, 0}) = grid.at({x, g.height - 1}) = OccupancyGrid::kOccupied;
+  for (int y = 0; y < g.height; ++y) grid.at({0, y}) = grid.at({g.width - 1, y}) = OccupancyGrid::kOccupied;
+  const ExplorationConfig config;
+  const Costmap costmap = inflate(grid, config.inflation);
+  SimConfig sim_config;
+  const Pose2 start{0.6, 0.65, 0.0};
+  Simulation sim(grid, sim_config, start, 1);
+  auto controller = make_controller("td3", config, weights);
+  const Vec2 goal(3.6, 0.65);
+  controller->set_path({start.position(), goal});
+
+  const double dt = 0.05;
+  const int substeps = static_cast<int>(std::lround(dt * sim_config.physics_hz));
+  double turned = 0.0;
+  bool reached = false;
+  for (int tick = 0; tick < 600 && !reached; ++tick) {  // at most 30 s of sim time
+    const ControlInput in{sim.pose(), sim.velocity(), &costmap, &sim.last_scan(), dt, sim.time()};
+    const ControlOutput out = controller->compute(in);
+    if (out.status == ControlOutput::Status::GoalReached) {
+      reached = true;
+      break;
+    }
+    const double yaw_before = sim.pose().yaw;
+    for (int k = 0; k < substeps; ++k) sim.step(out.command);
+    turned += std::abs(wrap_angle(sim.pose().yaw - yaw_before));
+  }
+  EXPECT_TRUE(reached) << "stopped at " << sim.pose().x << ", " << sim.pose().y << " after " << sim.time() << " s";
+  // 3 m at 0.26 m/s takes 11.5 s: a bound of 30 s of sim time leaves room for weaving, not circling.
+  EXPECT_LT(sim.time(), 30.0);
+  EXPECT_EQ(sim.collisions(), 0);
+  EXPECT_LT(turned, 2.0 * M_PI) << "the policy circles";
+  EXPECT_NEAR(sim.pose().y, 0.65, 0.4);
+}
+
+}  // namespace
+}  // namespace fhdrl
