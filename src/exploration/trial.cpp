@@ -90,7 +90,7 @@ struct ExplorationTrial::Impl {
   Impl(const OccupancyGrid& ground_truth, const ExplorationConfig& cfg, const Pose2& start, std::uint64_t seed,
        std::unique_ptr<Controller> ctrl)
       : truth(ground_truth),
-        config((cfg.validate(), cfg)),
+        config((cfg.validate(), cfg)),  // validated before any member is built from it
         sim(truth, config.sim, start, seed),
         mapper(make_mapper(config.mapper, truth.geometry, config.mapping)),
         inflater(config.inflation),
