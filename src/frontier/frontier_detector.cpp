@@ -42,6 +42,30 @@ double wall_contact_fraction(const OccupancyGrid& grid, const std::vector<Cell>&
   return cells.empty() ? 0.0 : static_cast<double>(touching) / static_cast<double>(cells.size());
 }
 
+// Whether the straight line between two cells crosses no lethal or unknown cell (Bresenham). A goal
+// point must see its frontier: the nearest reachable cell to a frontier can lie on the far side of
+// a wall, reachable only by a long detour, and the frontier is never seen from there.
+bool in_sight(const Costmap& costmap, Cell a, Cell b) {
+  const int dx = std::abs(b.x - a.x), dy = -std::abs(b.y - a.y);
+  const int sx = a.x < b.x ? 1 : -1, sy = a.y < b.y ? 1 : -1;
+  int err = dx + dy;
+  Cell c = a;
+  for (;;) {
+    const std::uint8_t v = costmap.at(c);
+    if (c != a && (v == Costmap::kLethal || v == Costmap::kNoInformation)) return false;
+    if (c == b) return true;
+    const int e2 = 2 * err;
+    if (e2 >= dy) {
+      err += dy;
+      c.x += sx;
+    }
+    if (e2 <= dx) {
+      err += dx;
+      c.y += sy;
+    }
+  }
+}
+
 }  // namespace
 
 const std::vector<Frontier>& FrontierDetector::cluster(const OccupancyGrid& grid) {
@@ -139,23 +163,24 @@ void FrontierDetector::assign_goals(std::vector<Frontier>& frontiers, const Cost
     }
     std::optional<Cell> best;
     double best_d2 = 0.0;
-    auto consider = [&](Cell c, double limit2) {
+    const Cell anchor_cell = g.cell_of(anchor);
+    auto consider = [&](Cell c, double limit2, bool need_sight) {
       if (!g.contains(c) || !Costmap::traversable(costmap.at(c))) return;
       if (!std::isfinite(path_distances.at(c))) return;
       const double d2 = (g.center(c) - anchor).squaredNorm();
       if (d2 > limit2) return;
-      if (!best || d2 < best_d2) {
+      if ((!best || d2 < best_d2) && (!need_sight || in_sight(costmap, anchor_cell, c))) {
         best = c;
         best_d2 = d2;
       }
     };
     const Cell c0 = g.cell_of(anchor);
     for (int y = c0.y - n; y <= c0.y + n; ++y)
-      for (int x = c0.x - n; x <= c0.x + n; ++x) consider({x, y}, r2);
+      for (int x = c0.x - n; x <= c0.x + n; ++x) consider({x, y}, r2, true);
     // A long curved frontier can have its centroid far inside unknown space; its own cells are free,
     // so they are the fallback before declaring it unreachable.
     if (!best)
-      for (const Cell& c : f.cells) consider(c, std::numeric_limits<double>::infinity());
+      for (const Cell& c : f.cells) consider(c, std::numeric_limits<double>::infinity(), false);
     if (best) {
       f.goal_cell = best;
       f.goal = g.center(*best);

@@ -401,3 +401,36 @@ TEST(FrontierDetector, RingFrontierGoalIsNotAtItsCentroid) {
 
 }  // namespace
 }  // namespace fhdrl
+
+namespace fhdrl {
+namespace {
+
+TEST(FrontierDetector, GoalMustSeeItsFrontierNotHideBehindAWall) {
+  // The robot's corridor (bottom) is reachable; the frontier (top, next to unknown) lies just behind
+  // a wall, in a strip the map does not yet connect to the robot. The nearest reachable cell is
+  // across the wall, where the frontier can never be seen from: no goal is better than that one.
+  const OccupancyGrid grid = grid_from_ascii(R"(
+    ????????????????????????????????????????
+    ........................................
+    ........................................
+    ########################################
+    ........................................
+    ........................................
+    ........................................
+  )",
+                                             0.1);
+  Costmap costmap(grid.geometry, Costmap::kFreeSpace);
+  for (std::size_t i = 0; i < grid.data.size(); ++i) {
+    if (grid.data[i] < 0) costmap.data[i] = Costmap::kNoInformation;
+    if (grid.data[i] == OccupancyGrid::kOccupied) costmap.data[i] = Costmap::kLethal;
+  }
+  FrontierDetector det(FrontierConfig{0.0, 1.0, 0.5, 1.0});
+  const auto fs = det.detect(grid, costmap, {0.5, 0.2, 0.0});
+  ASSERT_EQ(fs.size(), 1u);
+  EXPECT_FALSE(fs[0].goal) << "goal at (" << (fs[0].goal ? fs[0].goal->x() : 0) << ", "
+                           << (fs[0].goal ? fs[0].goal->y() : 0) << ") is behind the wall";
+  EXPECT_FALSE(fs[0].reachable());
+}
+
+}  // namespace
+}  // namespace fhdrl

@@ -38,7 +38,9 @@ class FrontierDetector {
   /// config.goal_search_radius_m, failing that the nearest of the frontier's own cells. For a straight
   /// frontier the anchor is the centroid; for a curved one the centroid may lie far off the frontier
   /// (inside a wall, or at the robot for a ring around it), the anchor never does. Frontiers without
-  /// such a cell keep an empty goal.
+  /// such a cell keep an empty goal. A goal cell in the search radius must see the anchor (no
+  /// lethal or unknown cell on the straight line between them): the nearest reachable cell can lie
+  /// behind a wall, reachable only by a detour, from where the frontier is never seen.
   void assign_goals(std::vector<Frontier>& frontiers, const Costmap& costmap,
                     const PathDistanceField& path_distances) const;
 
