@@ -1,4 +1,5 @@
 #include <fhdrl/core/error.hpp>
+#include <fhdrl/io/atomic_file.hpp>
 #include <fhdrl/io/safetensors.hpp>
 #include <fhdrl/nn/mlp_io.hpp>
 #include <fhdrl/nn/td3.hpp>
@@ -252,15 +253,8 @@ void Td3::save_checkpoint(const std::string& dir) const {
        {{"actor_lr", config_.actor_lr}, {"critic_lr", config_.critic_lr}, {"gamma", config_.gamma},
         {"tau", config_.tau}, {"policy_noise", config_.policy_noise}, {"noise_clip", config_.noise_clip},
         {"policy_delay", config_.policy_delay}, {"batch_size", config_.batch_size}}}};
-  const std::string json_path = (root / kCheckpointJson).string();
-  const std::string tmp = json_path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << state.dump(2) << '\n';
-    if (!out) throw FileError(tmp, "write failed");
-  }
-  // The JSON is renamed last: a checkpoint without it is incomplete and load refuses it.
-  if (std::rename(tmp.c_str(), json_path.c_str()) != 0) throw FileError(json_path, "cannot rename into place");
+  // The JSON is written last: a checkpoint without it is incomplete and load refuses it.
+  write_file_atomically((root / kCheckpointJson).string(), state.dump(2) + "\n");
 }
 
 void Td3::load_checkpoint(const std::string& dir) {

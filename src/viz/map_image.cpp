@@ -1,6 +1,7 @@
 #include <fhdrl/viz/map_image.hpp>
 
 #include <fhdrl/core/error.hpp>
+#include <fhdrl/io/atomic_file.hpp>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -9,8 +10,6 @@
 #include <cassert>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <unistd.h>
 
 namespace fhdrl {
 
@@ -54,21 +53,7 @@ void write_png(const cv::Mat& img, const std::string& path) {
     throw FileError(path, std::string("cannot encode PNG: ") + e.what());
   }
   if (!ok) throw FileError(path, "cannot encode an empty or unsupported image as PNG");
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw FileError(path, "cannot open a temporary file for writing (does the folder exist?)");
-    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    out.close();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw FileError(path, "write failed");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw FileError(path, "cannot rename the temporary file into place");
-  }
+  write_file_atomically(path, std::string(bytes.begin(), bytes.end()));
 }
 
 }  // namespace fhdrl
