@@ -1,5 +1,6 @@
 // fhdrl_explore: one autonomous exploration trial on a map, with its summary, timeline and pictures.
 #include <fhdrl/core/error.hpp>
+#include <fhdrl/core/pose_text.hpp>
 #include <fhdrl/exploration/controller_factory.hpp>
 #include <fhdrl/exploration/trial.hpp>
 #include <fhdrl/exploration/trial_report.hpp>
@@ -26,16 +27,6 @@ std::string default_map() {
     if (std::filesystem::exists(path)) return path;
   }
   return std::string(FHDRL_DATA_DIR) + "/maps/scenario2.yaml";
-}
-
-std::optional<fhdrl::Pose2> parse_pose(const std::string& text) {
-  fhdrl::Pose2 p;
-  char c1 = 0, c2 = 0;
-  std::istringstream in(text);
-  if (!(in >> p.x >> c1 >> p.y >> c2 >> p.yaw) || c1 != ',' || c2 != ',') return std::nullopt;
-  std::string rest;
-  if (in >> rest) return std::nullopt;
-  return p;
 }
 
 // One line, redrawn in place, only on a terminal.
@@ -136,9 +127,7 @@ int main(int argc, char** argv) {
     const fhdrl::LoadedMap map = fhdrl::load_map(map_path);
     fhdrl::Pose2 start;
     if (!start_text.empty()) {
-      const auto pose = parse_pose(start_text);
-      if (!pose) throw fhdrl::ParameterError("--start", "expected X,Y,YAW (e.g. 1.5,2.0,0.0), got '" + start_text + "'");
-      start = *pose;
+      start = fhdrl::parse_pose(start_text, "--start");
     } else {
       start = fhdrl::default_start_pose(map.grid, config, seed);
     }

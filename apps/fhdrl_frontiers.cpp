@@ -1,5 +1,6 @@
 // fhdrl_frontiers: detect, score and rank the frontiers of a map seen from one robot pose.
 #include <fhdrl/core/error.hpp>
+#include <fhdrl/core/pose_text.hpp>
 #include <fhdrl/frontier/frontier_detector.hpp>
 #include <fhdrl/io/map_io.hpp>
 #include <fhdrl/planning/inflation.hpp>
@@ -35,21 +36,6 @@ Other selectors: fh-as-coded (the authors' code), nf (nearest by path), cfe, gda
 Example:
   fhdrl_frontiers --map data/maps/scenario1.yaml --pose 1.0,1.0,0 --png out/frontiers.png)";
 
-struct PoseArg {
-  double x = 0.0, y = 0.0, yaw = 0.0;
-};
-
-PoseArg parse_pose(const std::string& text) {
-  PoseArg p;
-  char c1 = 0, c2 = 0;
-  std::istringstream in(text);
-  std::string rest;
-  if (!(in >> p.x >> c1 >> p.y >> c2 >> p.yaw) || c1 != ',' || c2 != ',' || (in >> rest) || !std::isfinite(p.x) ||
-      !std::isfinite(p.y) || !std::isfinite(p.yaw))
-    throw ParameterError("--pose", "expected X,Y,YAW (metres, metres, radians), got '" + text + "'");
-  return p;
-}
-
 std::string fixed(double v, int digits) {
   if (!std::isfinite(v)) return v > 0 ? "inf" : (v < 0 ? "-inf" : "nan");
   char buf[64];
@@ -80,8 +66,7 @@ int run(int argc, char** argv) {
     return app.exit(e);
   }
 
-  const PoseArg p = parse_pose(pose_text);
-  const Pose2 robot{p.x, p.y, p.yaw};
+  const Pose2 robot = parse_pose(pose_text, "--pose");
   auto selector = make_selector(selector_name, heuristic);  // validates the heuristic too
   const LoadedMap map = load_map(map_path);
   const OccupancyGrid& grid = map.grid;
@@ -90,7 +75,7 @@ int run(int argc, char** argv) {
   const Cell rc = grid.geometry.cell_of(robot.position());
   if (!grid.geometry.contains(rc)) {
     const Vec2 hi = grid.geometry.max_corner();
-    throw ParameterError("--pose", "(" + fixed(p.x, 3) + ", " + fixed(p.y, 3) + ") is outside the map " + map_path +
+    throw ParameterError("--pose", "(" + fixed(robot.x, 3) + ", " + fixed(robot.y, 3) + ") is outside the map " + map_path +
                                        " which spans [" + fixed(grid.geometry.origin.x(), 3) + ", " +
                                        fixed(hi.x(), 3) + "] x [" + fixed(grid.geometry.origin.y(), 3) + ", " +
                                        fixed(hi.y(), 3) + "] m");
@@ -100,7 +85,7 @@ int run(int argc, char** argv) {
     const std::string what = cost == Costmap::kLethal       ? "an obstacle"
                              : cost == Costmap::kInscribed  ? "an inscribed cell (too close to an obstacle)"
                                                             : "unknown space";
-    throw ParameterError("--pose", "(" + fixed(p.x, 3) + ", " + fixed(p.y, 3) + ") lies in " + what + " of " +
+    throw ParameterError("--pose", "(" + fixed(robot.x, 3) + ", " + fixed(robot.y, 3) + ") lies in " + what + " of " +
                                        map_path + "; pick a free cell");
   }
 
@@ -127,7 +112,7 @@ int run(int argc, char** argv) {
     std::cout << out.dump() << "\n";
   } else {
     std::printf("%s: %zu frontiers, selector %s, robot (%.3f, %.3f, %.3f)\n", map_path.c_str(), frontiers.size(),
-                selector->name().c_str(), p.x, p.y, p.yaw);
+                selector->name().c_str(), robot.x, robot.y, robot.yaw);
     std::printf("   %4s %6s %9s %20s %9s %9s %9s %10s %s\n", "id", "cells", "length_m", "centroid", "radius_m", "D", "O",
                 "h", "reachable");
     for (std::size_t i = 0; i < frontiers.size(); ++i) {

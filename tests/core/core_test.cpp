@@ -113,3 +113,26 @@ TEST(Require, MessageNamesFieldAndValue) {
 
 }  // namespace
 }  // namespace fhdrl
+
+#include <fhdrl/core/pose_text.hpp>
+
+namespace fhdrl {
+namespace {
+
+TEST(PoseText, ParsesXYYawAndRejectsEverythingElse) {
+  const Pose2 p = parse_pose("1.5,-2,0.25", "--pose");
+  EXPECT_DOUBLE_EQ(p.x, 1.5);
+  EXPECT_DOUBLE_EQ(p.y, -2.0);
+  EXPECT_DOUBLE_EQ(p.yaw, 0.25);
+  for (const char* bad : {"1,2", "1;2;3", "1,2,3,4", "1,x,0", "1,2,nan", "", "1,2,3 extra"}) {
+    try {
+      parse_pose(bad, "--start");
+      ADD_FAILURE() << bad;
+    } catch (const ParameterError& e) {
+      EXPECT_EQ(e.field(), "--start");
+    }
+  }
+}
+
+}  // namespace
+}  // namespace fhdrl
