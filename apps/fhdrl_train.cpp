@@ -36,6 +36,8 @@ int main(int argc, char** argv) {
 
     if (!eval_path.empty()) {
       fhdrl::LoadedMlp loaded = fhdrl::load_mlp_with_metadata(eval_path);
+      // Observe as the actor was trained to (its metadata), whatever the config says.
+      config.env.observation = fhdrl::observation_config_from_metadata(loaded.metadata, eval_path);
       fhdrl::PolicyObservation(config.env.observation).check_metadata(loaded.metadata, eval_path);
       config.env.maps.clear();
       for (const auto& p : config.map_paths) config.env.maps.push_back(fhdrl::load_map(p).grid);

@@ -21,6 +21,8 @@ observation:
   sectors: 24              # 360 beams min-pooled to 15 deg sectors
   range_max: 3.5
   goal_distance_max: 5.0
+  closing_rate: true       # + 24 per-sector closing rates: a velocity cue for the moving obstacles
+  closing_scale: 0.1       # m of approach per 0.2 s action that reads 1
 reward:
   kind: progress
 td3:
@@ -38,9 +40,9 @@ td3:
 noise:
   sigma_start: 0.6
   sigma_min: 0.1
-  decay_steps: 120000
+  decay_steps: 150000
 training:
-  total_steps: 300000
+  total_steps: 400000
   start_steps: 5000
   updates_per_step: 1
   curriculum_goal_max: 2.5   # m: training goals start close and reach env.goal_max at curriculum_steps

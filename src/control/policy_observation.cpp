@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <limits>
 
 namespace fhdrl {
@@ -11,6 +12,8 @@ namespace {
 
 constexpr const char* kObsVersion = "1";
 constexpr const char* kObsLayout = "min_pooled_lidar[sectors],goal_distance,goal_angle,prev_v,prev_omega";
+constexpr const char* kObsLayoutClosing =
+    "min_pooled_lidar[sectors],goal_distance,goal_angle,prev_v,prev_omega,closing_rate[sectors]";
 constexpr const char* kRangeScaling = "min(range,range_max)/range_max; no return or empty sector -> 1";
 constexpr const char* kGoalEncoding =
     "min(d,goal_distance_max)/goal_distance_max; atan2(goal in robot frame, REP-103)/pi";
@@ -33,6 +36,54 @@ void PolicyObservationConfig::validate() const {
           "> 0 metres", goal_distance_max);
   require(std::isfinite(max_v) && max_v > 0.0, "observation.max_v", "> 0 m/s", max_v);
   require(std::isfinite(max_omega) && max_omega > 0.0, "observation.max_omega", "> 0 rad/s", max_omega);
+  require(std::isfinite(closing_scale) && closing_scale > 0.0, "observation.closing_scale", "> 0 metres",
+          closing_scale);
+}
+
+PolicyObservationConfig observation_config_from_metadata(const std::map<std::string, std::string>& metadata,
+                                                         const std::string& path) {
+  auto text = [&](const char* key) -> const std::string& {
+    const auto it = metadata.find(key);
+    if (it == metadata.end())
+      throw FormatError(path, "weights metadata lacks '" + std::string(key) +
+                                  "': not an fhdrl TD3 actor (or written by an older fhdrl)");
+    return it->second;
+  };
+  auto numeric = [&](const char* key) {
+    const std::string& s = text(key);
+    std::size_t used = 0;
+    double v = 0.0;
+    try {
+      v = std::stod(s, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != s.size() || !std::isfinite(v))
+      throw FormatError(path, "weights metadata '" + std::string(key) + "' is '" + s + "', not a number");
+    return v;
+  };
+  PolicyObservationConfig c;
+  const double sectors = numeric(kObsSectorsKey);
+  if (sectors != std::floor(sectors) || sectors < 1 || sectors > 360)
+    throw FormatError(path, "weights metadata 'fhdrl.obs.sectors' must be an integer in [1, 360]");
+  c.sectors = static_cast<int>(sectors);
+  c.range_max = numeric(kObsRangeMaxKey);
+  c.goal_distance_max = numeric(kObsGoalDistanceMaxKey);
+  c.max_v = numeric(kActionMaxVKey);
+  c.max_omega = numeric(kActionMaxOmegaKey);
+  const auto closing = metadata.find(kObsClosingRateKey);
+  if (closing != metadata.end()) {
+    if (closing->second != "0" && closing->second != "1")
+      throw FormatError(path, "weights metadata 'fhdrl.obs.closing_rate' is '" + closing->second + "', not 0 or 1");
+    c.closing_rate = closing->second == "1";
+    if (c.closing_rate) c.closing_scale = numeric(kObsClosingScaleKey);
+  }
+  try {
+    c.validate();
+  } catch (const ParameterError& e) {
+    throw FormatError(path, std::string("weights metadata describes an invalid observation: ") + e.what());
+  }
+  return c;
 }
 
 PolicyObservation::PolicyObservation(const PolicyObservationConfig& config) : config_(config) { config_.validate(); }
@@ -78,6 +129,19 @@ void PolicyObservation::build(const LaserScan& scan, const Pose2& robot, const V
   out[s + 1] = static_cast<float>(angle / M_PI);
   out[s + 2] = static_cast<float>(std::clamp(previous_command.v / config_.max_v, 0.0, 1.0));
   out[s + 3] = static_cast<float>(std::clamp(previous_command.omega / config_.max_omega, -1.0, 1.0));
+  if (!config_.closing_rate) return;
+  float* rate = out + s + 4;
+  if (!has_previous_) {
+    std::fill(rate, rate + s, 0.0f);
+    previous_.assign(out, out + s);  // sized once, then reused
+    has_previous_ = true;
+    return;
+  }
+  const float gain = static_cast<float>(config_.range_max / config_.closing_scale);
+  for (int k = 0; k < s; ++k) {
+    rate[k] = std::min(1.0f, std::max(-1.0f, (previous_[static_cast<std::size_t>(k)] - out[k]) * gain));
+    previous_[static_cast<std::size_t>(k)] = out[k];
+  }
 }
 
 Twist PolicyObservation::action_to_command(const float* action) const {
@@ -94,9 +158,9 @@ double PolicyObservation::min_range(const LaserScan& scan) {
 }
 
 std::map<std::string, std::string> PolicyObservation::metadata(int beams) const {
-  return {
+  std::map<std::string, std::string> m = {
       {kObsVersionKey, kObsVersion},
-      {kObsLayoutKey, kObsLayout},
+      {kObsLayoutKey, config_.closing_rate ? kObsLayoutClosing : kObsLayout},
       {kObsSectorsKey, std::to_string(config_.sectors)},
       {kObsBeamsKey, std::to_string(beams)},
       {kObsRangeMaxKey, number(config_.range_max)},
@@ -106,7 +170,10 @@ std::map<std::string, std::string> PolicyObservation::metadata(int beams) const 
       {kActionMaxVKey, number(config_.max_v)},
       {kActionMaxOmegaKey, number(config_.max_omega)},
       {kActionScalingKey, kActionScaling},
+      {kObsClosingRateKey, config_.closing_rate ? "1" : "0"},
   };
+  if (config_.closing_rate) m[kObsClosingScaleKey] = number(config_.closing_scale);
+  return m;
 }
 
 void PolicyObservation::check_metadata(const std::map<std::string, std::string>& metadata,
@@ -115,6 +182,8 @@ void PolicyObservation::check_metadata(const std::map<std::string, std::string>&
   for (const auto& [key, value] : expected) {
     if (key == kObsBeamsKey) continue;  // pooling adapts to any beam count
     const auto it = metadata.find(key);
+    // Files written before the closing rate existed have none.
+    if (key == kObsClosingRateKey && it == metadata.end() && value == "0") continue;
     if (it == metadata.end())
       throw FormatError(path, "weights metadata lacks '" + std::string(key) +
                                   "': not an fhdrl TD3 actor for this observation layout");

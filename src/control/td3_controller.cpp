@@ -59,7 +59,10 @@ Td3Controller::Td3Controller(Mlp actor, const std::map<std::string, std::string>
 
 std::unique_ptr<Td3Controller> Td3Controller::from_file(const std::string& path, const Td3ControllerConfig& config) {
   LoadedMlp loaded = load_mlp_with_metadata(path);
-  return std::make_unique<Td3Controller>(std::move(loaded.mlp), loaded.metadata, config, path);
+  // The file says how its observations are encoded; the rest of the config stays the caller's.
+  Td3ControllerConfig adapted = config;
+  adapted.observation = observation_config_from_metadata(loaded.metadata, path);
+  return std::make_unique<Td3Controller>(std::move(loaded.mlp), loaded.metadata, adapted, path);
 }
 
 void Td3Controller::set_path(const Path& path) {
@@ -88,6 +91,7 @@ void Td3Controller::reset() {
   last_bucket_ = -1;
   policy_command_ = sent_command_ = {};
   actions_ = interventions_ = rotations_ = 0;
+  observation_.reset_history();
 }
 
 ControlOutput Td3Controller::compute(const ControlInput& in) {
@@ -114,12 +118,13 @@ ControlOutput Td3Controller::compute(const ControlInput& in) {
     // Only where the circumscribed disc is clear: the box footprint's corners sweep that disc when
     // turning on the spot, and the policy drives closer to walls than the disc.
     const bool may_rotate = in.costmap == nullptr || !checker_.in_collision(*in.costmap, robot);
+    // Built on every action period, also when rotating, so the closing rate spans one period.
+    observation_.build(*in.scan, in.pose, last_goal_, sent_command_, obs_.data());
     if (config_.rotate_to_heading_angle > 0.0 && std::abs(bearing) > config_.rotate_to_heading_angle && may_rotate) {
       const double omega = std::min(config_.rotate_to_heading_omega, config_.observation.max_omega);
       policy_command_ = {0.0, std::clamp(2.0 * bearing, -omega, omega)};
       ++rotations_;
     } else {
-      observation_.build(*in.scan, in.pose, last_goal_, sent_command_, obs_.data());
       actor_.forward(obs_.data(), action_);
       policy_command_ = observation_.action_to_command(action_);
       ++actions_;

@@ -140,6 +140,8 @@ std::uint64_t evaluation_episode_seed(std::uint64_t seed, std::uint64_t episode)
   return mix(mix(seed) ^ mix(2 * episode + 1)) | std::uint64_t{1};
 }
 
+std::uint64_t selection_evaluation_seed(std::uint64_t seed) { return mix(seed ^ 0x5E1EC7ull); }
+
 OccupancyGrid make_arena(const NavEnvConfig& c, Rng& rng) {
   GridGeometry g;
   g.resolution = c.resolution;
@@ -253,6 +255,7 @@ const float* NavEnv::reset(std::uint64_t episode_seed) {
   initial_distance_ = previous_distance_ = goal_distance();
   steps_ = 0;
   ended_ = false;
+  observation_.reset_history();
   observation_.build(sim_->last_scan(), sim_->pose(), goal_, previous_command_, obs_.data());
   return obs_.data();
 }

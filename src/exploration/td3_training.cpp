@@ -111,7 +111,9 @@ Td3TrainingConfig load_td3_training_config(const std::string& yaml_path, Td3Trai
       {"observation",
        {{"sectors", set(c.env.observation.sectors)},
         {"range_max", set(c.env.observation.range_max)},
-        {"goal_distance_max", set(c.env.observation.goal_distance_max)}}},
+        {"goal_distance_max", set(c.env.observation.goal_distance_max)},
+        {"closing_rate", set(c.env.observation.closing_rate)},
+        {"closing_scale", set(c.env.observation.closing_scale)}}},
       {"reward",
        {{"kind", set(reward_kind)},
         {"paper_scale", set(c.env.reward.paper_scale)},
@@ -310,7 +312,10 @@ EvalResult train_td3(Td3TrainingConfig config, const TrainingOutputs& outputs, s
 
   NavEnv env(config.env);
   NavEnv eval_env(config.env);
-  const std::uint64_t eval_seed = config.seed;
+  // Checkpoints are picked on this stream; `fhdrl_train --eval` defaults to the stream of the run's
+  // seed itself, so the figures reported for a shipped checkpoint never come from the episodes
+  // that chose it.
+  const std::uint64_t eval_seed = selection_evaluation_seed(config.seed);
 
   auto save_actor = [&](const std::string& path) {
     save_mlp(td3.actor(), path, training_metadata(config, outputs.command_line, step));

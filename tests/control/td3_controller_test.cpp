@@ -72,6 +72,77 @@ TEST(PolicyObservation, GoalAndPreviousCommandEncoding) {
   EXPECT_NEAR(obs[25], -0.25f, 1e-6);
 }
 
+TEST(PolicyObservation, ClosingRateIsTheApproachPerBuildInClosingScales) {
+  PolicyObservationConfig c;
+  c.closing_rate = true;  // closing_scale 0.1 m: 0.05 m nearer reads 0.5
+  PolicyObservation builder(c);
+  ASSERT_EQ(builder.obs_dim(), 52);
+  LaserScan scan = empty_scan();
+  scan.ranges[0] = 2.0f;     // sector 0
+  scan.ranges[90] = 1.0f;    // sector 6
+  scan.ranges[180] = 1.0f;   // sector 12
+  float obs[52];
+  builder.build(scan, Pose2{}, Vec2(1.0, 0.0), Twist{}, obs);
+  for (int k = 0; k < 24; ++k) EXPECT_FLOAT_EQ(obs[28 + k], 0.0f) << "first build: no history, sector " << k;
+  scan.ranges[0] = 1.95f;   // 5 cm nearer
+  scan.ranges[90] = 0.5f;   // 50 cm nearer: clipped to 1
+  scan.ranges[180] = 1.02f; // 2 cm further: -0.2
+  builder.build(scan, Pose2{}, Vec2(1.0, 0.0), Twist{}, obs);
+  EXPECT_NEAR(obs[28 + 0], 0.5f, 1e-5);
+  EXPECT_FLOAT_EQ(obs[28 + 6], 1.0f);
+  EXPECT_NEAR(obs[28 + 12], -0.2f, 1e-5);
+  EXPECT_FLOAT_EQ(obs[28 + 3], 0.0f);  // no return before or after
+  // The goal and command slots keep their places.
+  EXPECT_FLOAT_EQ(obs[24], 0.2f);
+  builder.build(scan, Pose2{}, Vec2(1.0, 0.0), Twist{}, obs);
+  EXPECT_FLOAT_EQ(obs[28 + 0], 0.0f);  // the same scan again: nothing moved
+  scan.ranges[0] = 1.0f;
+  builder.reset_history();
+  builder.build(scan, Pose2{}, Vec2(1.0, 0.0), Twist{}, obs);
+  EXPECT_FLOAT_EQ(obs[28 + 0], 0.0f);  // after a reset the jump is not a closing rate
+}
+
+TEST(PolicyObservation, ConfigIsReadBackFromTheMetadata) {
+  PolicyObservationConfig c;
+  c.sectors = 36;
+  c.range_max = 3.0;
+  c.closing_rate = true;
+  c.closing_scale = 0.08;
+  const auto meta = PolicyObservation(c).metadata();
+  const PolicyObservationConfig back = observation_config_from_metadata(meta, "w.safetensors");
+  EXPECT_EQ(back.sectors, 36);
+  EXPECT_DOUBLE_EQ(back.range_max, 3.0);
+  EXPECT_DOUBLE_EQ(back.goal_distance_max, 5.0);
+  EXPECT_TRUE(back.closing_rate);
+  EXPECT_DOUBLE_EQ(back.closing_scale, 0.08);
+  EXPECT_NO_THROW(PolicyObservation(back).check_metadata(meta, "w.safetensors"));
+
+  // A file from before the closing rate existed reads as without it.
+  auto old = PolicyObservation().metadata();
+  old.erase(kObsClosingRateKey);
+  EXPECT_FALSE(observation_config_from_metadata(old, "old.safetensors").closing_rate);
+  EXPECT_NO_THROW(PolicyObservation().check_metadata(old, "old.safetensors"));
+
+  auto bad = meta;
+  bad[kObsSectorsKey] = "twelve";
+  try {
+    observation_config_from_metadata(bad, "w.safetensors");
+    FAIL();
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("fhdrl.obs.sectors"), std::string::npos) << e.what();
+    EXPECT_EQ(e.path(), "w.safetensors");
+  }
+  bad = meta;
+  bad[kObsClosingRateKey] = "yes";
+  EXPECT_THROW(observation_config_from_metadata(bad, "w.safetensors"), FormatError);
+  bad = meta;
+  bad.erase(kObsClosingScaleKey);
+  EXPECT_THROW(observation_config_from_metadata(bad, "w.safetensors"), FormatError);
+  bad = meta;
+  bad[kObsRangeMaxKey] = "-1";
+  EXPECT_THROW(observation_config_from_metadata(bad, "w.safetensors"), FormatError);
+}
+
 TEST(PolicyObservation, ActionScalingAndClipping) {
   PolicyObservation builder;
   const float a[2] = {-1.0f, 0.5f};
@@ -136,6 +207,22 @@ TEST(Td3Controller, LoadsAMatchingActorAndRefusesMismatches) {
     EXPECT_EQ(e.path(), wrong_size);
   }
   EXPECT_THROW(Td3Controller::from_file(::testing::TempDir() + "/missing.safetensors"), FileError);
+}
+
+TEST(Td3Controller, AdoptsTheObservationLayoutOfItsFile) {
+  PolicyObservationConfig c;
+  c.closing_rate = true;
+  const std::string path =
+      save_actor(steering_actor(52), "td3_closing.safetensors", PolicyObservation(c).metadata());
+  // The default config says 28 inputs; the file's metadata says 52, and the file wins.
+  const auto ctrl = Td3Controller::from_file(path);
+  EXPECT_TRUE(ctrl->config().observation.closing_rate);
+  ctrl->set_path({Vec2(0, 0), Vec2(0, 5)});
+  LaserScan scan = empty_scan();
+  ControlInput in;
+  in.scan = &scan;
+  in.pose = Pose2{0.0, 0.0, M_PI / 2};
+  EXPECT_GT(ctrl->compute(in).command.v, 0.2);
 }
 
 struct ControllerFixture : ::testing::Test {

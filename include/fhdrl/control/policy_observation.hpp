@@ -10,6 +10,10 @@
 ///   sectors + 1    goal angle atan2 in the robot frame (REP-103, left positive) / pi, in (-1, 1]
 ///   sectors + 2    previous linear command v / max_v, in [0, 1]
 ///   sectors + 3    previous angular command omega / max_omega, in [-1, 1]
+///   [sectors + 4, 2 sectors + 4)   only with closing_rate: per sector, how much nearer the pooled
+///                  range came since the previous build, (r_prev - r) / closing_scale metres,
+///                  clipped to [-1, 1] (0 on the first build after reset_history()). A single
+///                  scan cannot tell a moving obstacle from a wall; this is the velocity cue.
 /// Action: two tanh outputs a in [-1, 1]^2, v = (a0 + 1) / 2 * max_v, omega = a1 * max_omega.
 #include <fhdrl/core/laser_scan.hpp>
 #include <fhdrl/core/types.hpp>
@@ -27,9 +31,12 @@ struct PolicyObservationConfig {
   double goal_distance_max = 5.0;  ///< metres; goal distances beyond it read 1
   double max_v = 0.26;             ///< m/s at a0 = +1 (waffle_pi limit)
   double max_omega = 1.82;         ///< rad/s at |a1| = 1 (waffle_pi limit)
+  /// Append the per-sector closing rate (needs one build per action period, as in training).
+  bool closing_rate = false;
+  double closing_scale = 0.1;      ///< metres of approach per build that read 1 (0.5 m/s at 5 Hz)
 
   /// Observation length, floats.
-  int obs_dim() const { return sectors + 4; }
+  int obs_dim() const { return sectors + 4 + (closing_rate ? sectors : 0); }
   /// Throws ParameterError naming the field and the bad value.
   void validate() const;
 };
@@ -46,6 +53,14 @@ inline constexpr const char* kObsGoalEncodingKey = "fhdrl.obs.goal_encoding";
 inline constexpr const char* kActionMaxVKey = "fhdrl.action.max_v";
 inline constexpr const char* kActionMaxOmegaKey = "fhdrl.action.max_omega";
 inline constexpr const char* kActionScalingKey = "fhdrl.action.scaling";
+inline constexpr const char* kObsClosingRateKey = "fhdrl.obs.closing_rate";    ///< "0" or "1"; absent: "0"
+inline constexpr const char* kObsClosingScaleKey = "fhdrl.obs.closing_scale";  ///< metres, with closing_rate
+
+/// The encoding an actor was trained with, read from its metadata (sectors, ranges, action limits,
+/// closing rate), so a controller or an evaluation adapts to the file instead of a config. Throws
+/// FormatError(path, ...) naming a missing or unparsable key.
+PolicyObservationConfig observation_config_from_metadata(const std::map<std::string, std::string>& metadata,
+                                                         const std::string& path);
 
 /// Builds observations; keeps the beam -> sector table of the last scan layout, so repeated
 /// calls with the same scan geometry do not allocate.
@@ -59,10 +74,15 @@ class PolicyObservation {
 
   /// Writes obs_dim() floats to out. scan: robot-frame beams (lidar at the robot centre); robot and
   /// goal: map frame (metres, radians); previous_command: the last command sent, robot frame (m/s, rad/s).
+  /// With closing_rate the builder remembers this scan's sectors for the next call.
   void build(const LaserScan& scan, const Pose2& robot, const Vec2& goal, const Twist& previous_command, float* out);
 
   /// Writes the `sectors` pooled lidar values of scan (unitless, [0, 1]) to out.
   void pool_scan(const LaserScan& scan, float* out);
+
+  /// Forget the previous scan (a new episode, or the robot was teleported): the next build reads
+  /// a closing rate of 0.
+  void reset_history() { has_previous_ = false; }
 
   /// Policy action (two values in [-1, 1], clipped) -> robot-frame command, m/s and rad/s.
   Twist action_to_command(const float* action) const;
@@ -83,6 +103,8 @@ class PolicyObservation {
 
   PolicyObservationConfig config_;
   std::vector<int> beam_sector_;  // sector of each beam of the cached scan layout
+  std::vector<float> previous_;   // pooled sectors of the previous build (closing_rate)
+  bool has_previous_ = false;
   double cached_angle_min_ = 0.0;
   double cached_increment_ = 0.0;
 };

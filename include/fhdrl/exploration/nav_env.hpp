@@ -112,6 +112,9 @@ struct NavStep {
 /// Seeds of training episodes (even) and evaluation episodes (odd) never coincide.
 std::uint64_t training_episode_seed(std::uint64_t seed, std::uint64_t episode);
 std::uint64_t evaluation_episode_seed(std::uint64_t seed, std::uint64_t episode);
+/// The evaluation stream a training run of `seed` picks its best checkpoint on: another stream
+/// than evaluation_episode_seed(seed, ·), which `fhdrl_train --eval` reports by default.
+std::uint64_t selection_evaluation_seed(std::uint64_t seed);
 
 /// A walled arena of the config drawn from rng (cells of config.resolution, origin (0, 0)).
 OccupancyGrid make_arena(const NavEnvConfig& config, Rng& rng);
