@@ -62,6 +62,7 @@ fhdrl::TrajectoryFigure figure_of(const fhdrl::ExplorationTrial& trial, bool liv
   f.trajectory = &trial.result().trajectory;
   f.goals = &trial.result().goal_points;
   f.blacklisted = &trial.result().blacklist_points;
+  for (const fhdrl::CollisionEvent& e : trial.result().collision_events) f.collisions.push_back(e.pose.position());
   f.robot = trial.pose();
   if (live) {
     f.plan = &trial.plan();

@@ -57,6 +57,7 @@ struct ExplorationTrial::Impl {
 
   TrialResult result;
   bool done = false;
+  int seen_dynamic_collisions = 0;
   Twist command;
   Mode mode = Mode::Idle;
 
@@ -153,6 +154,16 @@ struct ExplorationTrial::Impl {
         }
     }
     return lifted;
+  }
+
+  void note_collisions() {
+    const int dynamic = sim.dynamic_collisions();
+    const int total = sim.collisions();
+    while (static_cast<int>(result.collision_events.size()) < total) {
+      const bool is_dynamic = dynamic > seen_dynamic_collisions;
+      if (is_dynamic) ++seen_dynamic_collisions;
+      result.collision_events.push_back({sim.time(), sim.pose(), is_dynamic});
+    }
   }
 
   void record(double t) {
@@ -368,6 +379,7 @@ struct ExplorationTrial::Impl {
     for (int k = 0; k < steps_per_tick; ++k) {
       sim.step(command);
       if (sim.scan_ready()) integrate_scan();
+      note_collisions();
     }
     const double t = sim.time();
     record(t);

@@ -16,6 +16,7 @@ const cv::Scalar kPath(200, 90, 20);
 const cv::Scalar kPlan(40, 170, 40);
 const cv::Scalar kGoal(0, 140, 255);
 const cv::Scalar kBlacklisted(60, 60, 200);
+const cv::Scalar kCollision(0, 0, 255);
 const cv::Scalar kRobot(180, 40, 160);
 const cv::Scalar kFrontier(0, 0, 230);
 const cv::Scalar kObstacle(30, 120, 200);
@@ -77,6 +78,15 @@ cv::Mat render_trajectory(const TrajectoryFigure& f, int scale) {
       cv::line(img, c - cv::Point(marker, marker), c + cv::Point(marker, marker), kBlacklisted, thick, cv::LINE_AA);
       cv::line(img, c - cv::Point(marker, -marker), c + cv::Point(marker, -marker), kBlacklisted, thick, cv::LINE_AA);
     }
+  for (const Vec2& p : f.collisions) {  // a filled diamond, larger than the goal rings
+    const cv::Point c = to_pixel(g, p, scale);
+    const int r = marker + thick;
+    const cv::Point diamond[4] = {c + cv::Point(0, -r), c + cv::Point(r, 0), c + cv::Point(0, r), c + cv::Point(-r, 0)};
+    cv::fillConvexPoly(img, diamond, 4, kCollision, cv::LINE_AA);
+    const cv::Point* outline[1] = {diamond};
+    const int n[1] = {4};
+    cv::polylines(img, outline, n, 1, true, {0, 0, 0}, 1, cv::LINE_AA);
+  }
   for (const Pose2& o : f.obstacles) cv::circle(img, to_pixel(g, o.position(), scale), marker, kObstacle, cv::FILLED, cv::LINE_AA);
   if (f.robot) {
     const cv::Point c = to_pixel(g, f.robot->position(), scale);

@@ -198,6 +198,45 @@ TEST(FailureModes, StuckRobotRecoversThenBlacklistsThenEnds) {
   EXPECT_LT(r.exploration_rate, 97.0) << "(it could not explore the second room)";
 }
 
+// A controller that drives straight ahead whatever it sees.
+class RammingController final : public Controller {
+ public:
+  std::string name() const override { return "ramming"; }
+  void set_path(const Path&) override {}
+  ControlOutput compute(const ControlInput&) override {
+    ControlOutput out;
+    out.command = {0.26, 0.0};
+    return out;
+  }
+  void reset() override {}
+};
+
+TEST(TrialReport, EveryCollisionIsRecordedWhereItHappened) {
+  const OccupancyGrid world = two_rooms();
+  ExplorationConfig config = fast_config();
+  config.loop.time_limit_s = 40.0;
+  ExplorationTrial trial(world, config, {1.0, 1.0, M_PI}, 1, std::make_unique<RammingController>());  // 1 m from the west wall
+  const TrialResult& r = trial.run();
+  ASSERT_GE(r.collisions, 1) << "driving straight on must hit the wall ahead; " << r.end_reason << " " << r.time_s << " s " << r.distance_m << " m";
+  ASSERT_EQ(r.collision_events.size(), static_cast<std::size_t>(r.collisions));
+  const GridGeometry& g = world.geometry;
+  const double touch = config.sim.robot.circumscribed_radius() + g.resolution;
+  double previous_t = 0.0;
+  for (const CollisionEvent& e : r.collision_events) {
+    EXPECT_FALSE(e.dynamic) << "no moving obstacles in this world";
+    EXPECT_GT(e.t_s, previous_t);
+    previous_t = e.t_s;
+    double nearest_wall = 1e9;
+    for (std::size_t i = 0; i < world.data.size(); ++i)
+      if (world.data[i] == OccupancyGrid::kOccupied)
+        nearest_wall = std::min(nearest_wall, (g.center(g.cell(i)) - e.pose.position()).norm());
+    EXPECT_LT(nearest_wall, touch) << "collision at (" << e.pose.x << ", " << e.pose.y << ") far from any wall";
+  }
+  const std::string json = deterministic_summary_json(r, {"two_rooms", "fh", "ramming", 1, {1.0, 2.0, 0.0}, 0.0});
+  EXPECT_NE(json.find("\"collision_events\""), std::string::npos);
+  EXPECT_NE(json.find("\"with\": \"static\""), std::string::npos);
+}
+
 }  // namespace
 }  // namespace fhdrl
 

@@ -22,6 +22,13 @@ struct TimelineSample {
   double exploration_rate = 0.0;  ///< percent of the explorable area known free
 };
 
+/// The start of one contact episode between the robot and the world.
+struct CollisionEvent {
+  double t_s = 0.0;      ///< simulated seconds
+  Pose2 pose;            ///< robot, ground truth, map frame
+  bool dynamic = false;  ///< with a moving obstacle (else a wall or static obstacle)
+};
+
 struct TrialResult {
   bool completed = false;        ///< ended because no reachable frontier remained
   std::string end_reason;        ///< "no_frontiers" | "time_limit"
@@ -39,6 +46,7 @@ struct TrialResult {
   Path trajectory;                       ///< ground-truth positions, map frame
   std::vector<Vec2> goal_points;         ///< every goal issued, map frame
   std::vector<Vec2> blacklist_points;    ///< every goal given up on, map frame
+  std::vector<CollisionEvent> collision_events;  ///< one per counted collision, in order
 };
 
 class ExplorationTrial {

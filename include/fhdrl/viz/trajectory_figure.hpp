@@ -19,6 +19,7 @@ struct TrajectoryFigure {
   const Path* trajectory = nullptr;             ///< travelled path, map frame
   const std::vector<Vec2>* goals = nullptr;     ///< goals issued, map frame
   const std::vector<Vec2>* blacklisted = nullptr;
+  std::vector<Vec2> collisions;                 ///< where the robot touched something, map frame
   const Path* plan = nullptr;                   ///< current global plan
   const std::vector<Frontier>* frontiers = nullptr;
   std::optional<Pose2> robot;                   ///< drawn as a disc with a heading tick
