@@ -56,6 +56,27 @@ TEST(NavEnv, GoalSeekerReachesGoalsInAnEmptyArena) {
   }
 }
 
+TEST(NavEnv, ClosingRateStartsAtZeroAndSeesTheWallAhead) {
+  NavEnvConfig c = empty_arena_config();
+  c.observation.closing_rate = true;
+  NavEnv env(c);
+  const int s = c.observation.sectors;
+  ASSERT_EQ(env.obs_dim(), 2 * s + 4);
+  for (std::uint64_t e = 0; e < 3; ++e) {
+    const float* obs = env.reset(training_episode_seed(5, e));
+    for (int k = 0; k < s; ++k) EXPECT_EQ(obs[s + 4 + k], 0.0f) << "a new episode has no history";
+    const float straight[2] = {1.0f, 0.0f};
+    for (int i = 0; i < 5; ++i) obs = env.step(straight).obs;
+    // Driving straight at full speed: the wall ahead (within range) comes nearer, the one behind
+    // recedes, each by about 0.26 m/s * 0.2 s = 0.052 m per action = 0.52 closing scales.
+    const float ahead = obs[s + 4 + 0];
+    const float behind = obs[s + 4 + s / 2];
+    if (obs[0] < 0.95f) EXPECT_NEAR(ahead, 0.52f, 0.15f) << "episode " << e;
+    if (obs[s / 2] < 0.95f) EXPECT_NEAR(behind, -0.52f, 0.15f) << "episode " << e;
+    EXPECT_TRUE(obs[0] < 0.95f || obs[s / 2] < 0.95f) << "an 8 m room has a wall within 3.5 m ahead or behind";
+  }
+}
+
 TEST(NavEnv, SameSeedGivesTheSameEpisode) {
   NavEnvConfig c;  // boxes, walls and 6 dynamic obstacles
   auto run = [&](std::uint64_t seed) {
