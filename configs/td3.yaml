@@ -21,6 +21,7 @@ observation:
   sectors: 24              # 360 beams min-pooled to 15 deg sectors
   range_max: 3.5
   goal_distance_max: 5.0
+  max_reverse_v: 0.13      # m/s backwards at a0 = -1 (half the forward limit); 0: never reverse
   closing_rate: true       # + 24 per-sector closing rates: a velocity cue for the moving obstacles
   closing_scale: 0.1       # m of approach per 0.2 s action that reads 1
 reward:

@@ -18,6 +18,8 @@ constexpr const char* kRangeScaling = "min(range,range_max)/range_max; no return
 constexpr const char* kGoalEncoding =
     "min(d,goal_distance_max)/goal_distance_max; atan2(goal in robot frame, REP-103)/pi";
 constexpr const char* kActionScaling = "v=(a0+1)/2*max_v; omega=a1*max_omega; a=tanh outputs clipped to [-1,1]";
+constexpr const char* kActionScalingReverse =
+    "v=a0*max_v if a0>=0 else a0*max_reverse_v; omega=a1*max_omega; a=tanh outputs clipped to [-1,1]";
 
 std::string number(double v) {
   char buf[32];
@@ -36,6 +38,8 @@ void PolicyObservationConfig::validate() const {
           "> 0 metres", goal_distance_max);
   require(std::isfinite(max_v) && max_v > 0.0, "observation.max_v", "> 0 m/s", max_v);
   require(std::isfinite(max_omega) && max_omega > 0.0, "observation.max_omega", "> 0 rad/s", max_omega);
+  require(std::isfinite(max_reverse_v) && max_reverse_v >= 0.0, "observation.max_reverse_v", ">= 0 m/s",
+          max_reverse_v);
   require(std::isfinite(closing_scale) && closing_scale > 0.0, "observation.closing_scale", "> 0 metres",
           closing_scale);
 }
@@ -71,6 +75,7 @@ PolicyObservationConfig observation_config_from_metadata(const std::map<std::str
   c.goal_distance_max = numeric(kObsGoalDistanceMaxKey);
   c.max_v = numeric(kActionMaxVKey);
   c.max_omega = numeric(kActionMaxOmegaKey);
+  if (metadata.count(kActionMaxReverseVKey)) c.max_reverse_v = numeric(kActionMaxReverseVKey);
   const auto closing = metadata.find(kObsClosingRateKey);
   if (closing != metadata.end()) {
     if (closing->second != "0" && closing->second != "1")
@@ -127,7 +132,8 @@ void PolicyObservation::build(const LaserScan& scan, const Pose2& robot, const V
   const int s = config_.sectors;
   out[s] = static_cast<float>(std::min(distance, config_.goal_distance_max) / config_.goal_distance_max);
   out[s + 1] = static_cast<float>(angle / M_PI);
-  out[s + 2] = static_cast<float>(std::clamp(previous_command.v / config_.max_v, 0.0, 1.0));
+  out[s + 2] = static_cast<float>(
+      std::clamp(previous_command.v / config_.max_v, -config_.max_reverse_v / config_.max_v, 1.0));
   out[s + 3] = static_cast<float>(std::clamp(previous_command.omega / config_.max_omega, -1.0, 1.0));
   if (!config_.closing_rate) return;
   float* rate = out + s + 4;
@@ -147,6 +153,8 @@ void PolicyObservation::build(const LaserScan& scan, const Pose2& robot, const V
 Twist PolicyObservation::action_to_command(const float* action) const {
   const double a0 = clip_unit(action[0]);
   const double a1 = clip_unit(action[1]);
+  if (config_.max_reverse_v > 0.0)
+    return {a0 >= 0.0 ? a0 * config_.max_v : a0 * config_.max_reverse_v, a1 * config_.max_omega};
   return {(a0 + 1.0) * 0.5 * config_.max_v, a1 * config_.max_omega};
 }
 
@@ -169,10 +177,11 @@ std::map<std::string, std::string> PolicyObservation::metadata(int beams) const 
       {kObsGoalEncodingKey, kGoalEncoding},
       {kActionMaxVKey, number(config_.max_v)},
       {kActionMaxOmegaKey, number(config_.max_omega)},
-      {kActionScalingKey, kActionScaling},
+      {kActionScalingKey, config_.max_reverse_v > 0.0 ? kActionScalingReverse : kActionScaling},
       {kObsClosingRateKey, config_.closing_rate ? "1" : "0"},
   };
   if (config_.closing_rate) m[kObsClosingScaleKey] = number(config_.closing_scale);
+  if (config_.max_reverse_v > 0.0) m[kActionMaxReverseVKey] = number(config_.max_reverse_v);
   return m;
 }
 

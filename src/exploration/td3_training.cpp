@@ -112,6 +112,7 @@ Td3TrainingConfig load_td3_training_config(const std::string& yaml_path, Td3Trai
        {{"sectors", set(c.env.observation.sectors)},
         {"range_max", set(c.env.observation.range_max)},
         {"goal_distance_max", set(c.env.observation.goal_distance_max)},
+        {"max_reverse_v", set(c.env.observation.max_reverse_v)},
         {"closing_rate", set(c.env.observation.closing_rate)},
         {"closing_scale", set(c.env.observation.closing_scale)}}},
       {"reward",

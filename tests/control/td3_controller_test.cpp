@@ -102,6 +102,29 @@ TEST(PolicyObservation, ClosingRateIsTheApproachPerBuildInClosingScales) {
   EXPECT_FLOAT_EQ(obs[28 + 0], 0.0f);  // after a reset the jump is not a closing rate
 }
 
+TEST(PolicyObservation, ReverseActionScaling) {
+  PolicyObservationConfig c;
+  c.max_reverse_v = 0.1;
+  PolicyObservation builder(c);
+  const float full[2] = {1.0f, 0.0f}, stop[2] = {0.0f, 0.0f}, back[2] = {-1.0f, 0.5f}, half_back[2] = {-0.5f, 0.0f};
+  EXPECT_DOUBLE_EQ(builder.action_to_command(full).v, 0.26);
+  EXPECT_DOUBLE_EQ(builder.action_to_command(stop).v, 0.0);  // a0 = 0 stops (forward-only: half speed)
+  EXPECT_DOUBLE_EQ(builder.action_to_command(back).v, -0.1);
+  EXPECT_NEAR(builder.action_to_command(back).omega, 0.91, 1e-7);
+  EXPECT_NEAR(builder.action_to_command(half_back).v, -0.05, 1e-7);
+  // The previous command may now be negative: -0.1 / 0.26.
+  float obs[28];
+  builder.build(empty_scan(), Pose2{}, Vec2(1.0, 0.0), Twist{-0.1, 0.0}, obs);
+  EXPECT_NEAR(obs[26], -0.1f / 0.26f, 1e-6);
+  const auto meta = builder.metadata();
+  EXPECT_EQ(meta.at(kActionMaxReverseVKey), "0.1");
+  EXPECT_DOUBLE_EQ(observation_config_from_metadata(meta, "r.safetensors").max_reverse_v, 0.1);
+  // A forward-only controller refuses a reversing actor (the action scaling differs).
+  EXPECT_THROW(PolicyObservation().check_metadata(meta, "r.safetensors"), FormatError);
+  c.max_reverse_v = -0.1;
+  EXPECT_THROW(PolicyObservation{c}, ParameterError);
+}
+
 TEST(PolicyObservation, ConfigIsReadBackFromTheMetadata) {
   PolicyObservationConfig c;
   c.sectors = 36;

@@ -8,13 +8,15 @@
 ///                  min(range, range_max) / range_max; no return (+inf) or an empty sector -> 1
 ///   sectors        goal distance min(d, goal_distance_max) / goal_distance_max, in [0, 1]
 ///   sectors + 1    goal angle atan2 in the robot frame (REP-103, left positive) / pi, in (-1, 1]
-///   sectors + 2    previous linear command v / max_v, in [0, 1]
+///   sectors + 2    previous linear command v / max_v, in [-max_reverse_v / max_v, 1]
 ///   sectors + 3    previous angular command omega / max_omega, in [-1, 1]
 ///   [sectors + 4, 2 sectors + 4)   only with closing_rate: per sector, how much nearer the pooled
 ///                  range came since the previous build, (r_prev - r) / closing_scale metres,
 ///                  clipped to [-1, 1] (0 on the first build after reset_history()). A single
 ///                  scan cannot tell a moving obstacle from a wall; this is the velocity cue.
-/// Action: two tanh outputs a in [-1, 1]^2, v = (a0 + 1) / 2 * max_v, omega = a1 * max_omega.
+/// Action: two tanh outputs a in [-1, 1]^2, omega = a1 * max_omega and
+///   v = (a0 + 1) / 2 * max_v                          forward only (max_reverse_v = 0, the paper's), or
+///   v = a0 * max_v for a0 >= 0, a0 * max_reverse_v below   with reverse.
 #include <fhdrl/core/laser_scan.hpp>
 #include <fhdrl/core/types.hpp>
 
@@ -31,6 +33,7 @@ struct PolicyObservationConfig {
   double goal_distance_max = 5.0;  ///< metres; goal distances beyond it read 1
   double max_v = 0.26;             ///< m/s at a0 = +1 (waffle_pi limit)
   double max_omega = 1.82;         ///< rad/s at |a1| = 1 (waffle_pi limit)
+  double max_reverse_v = 0.0;      ///< m/s backwards at a0 = -1; 0: the policy never reverses
   /// Append the per-sector closing rate (needs one build per action period, as in training).
   bool closing_rate = false;
   double closing_scale = 0.1;      ///< metres of approach per build that read 1 (0.5 m/s at 5 Hz)
@@ -53,6 +56,7 @@ inline constexpr const char* kObsGoalEncodingKey = "fhdrl.obs.goal_encoding";
 inline constexpr const char* kActionMaxVKey = "fhdrl.action.max_v";
 inline constexpr const char* kActionMaxOmegaKey = "fhdrl.action.max_omega";
 inline constexpr const char* kActionScalingKey = "fhdrl.action.scaling";
+inline constexpr const char* kActionMaxReverseVKey = "fhdrl.action.max_reverse_v";  ///< absent: 0
 inline constexpr const char* kObsClosingRateKey = "fhdrl.obs.closing_rate";    ///< "0" or "1"; absent: "0"
 inline constexpr const char* kObsClosingScaleKey = "fhdrl.obs.closing_scale";  ///< metres, with closing_rate
 
