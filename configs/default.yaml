@@ -67,6 +67,17 @@ controller:                    # Regulated Pure Pursuit
   max_lookahead_dist: 0.9
   goal_tolerance: 0.25
   rotate_to_heading_min_angle: 0.785
+td3_controller:                # --controller td3 (observation layout: from the weights file)
+  goal_mode: carrot            # carrot (a point along the A* path) | frontier (the goal itself, the paper)
+  lookahead: 1.2               # m along the path, carrot mode
+  visible_carrot: true         # pull the carrot back until the robot can see it on the costmap
+  min_lookahead: 0.5           # m
+  rotate_to_heading_angle: 0.9 # rad: turn in place beyond this goal bearing (0: never)
+  rotate_to_heading_omega: 1.5 # rad/s
+  safety_filter: true          # veto commands whose arc enters the inscribed band
+  safety_horizon_s: 0.6        # s of the arc checked
+  safety_distance: 0.25        # m of the arc checked at most
+  safety_radius: 0.21          # m, the disc checked against the costmap
 loop:
   control_hz: 20.0
   map_update_period_s: 0.5

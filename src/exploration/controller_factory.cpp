@@ -42,9 +42,8 @@ std::unique_ptr<Controller> make_controller(const std::string& name, const Explo
     return std::make_unique<RegulatedPurePursuit>(config.controller);
   }
   if (name == "td3") {
-    Td3ControllerConfig td3;
+    Td3ControllerConfig td3 = config.td3;
     td3.goal_tolerance = config.controller.goal_tolerance;
-    td3.collision.robot_radius = config.inflation.inscribed_radius;
     return Td3Controller::from_file(resolve_td3_weights(weights), td3);
   }
   std::string names;

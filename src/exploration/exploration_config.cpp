@@ -41,6 +41,7 @@ void ExplorationConfig::validate() const {
   heuristic.validate();
   planner.validate();
   controller.validate();
+  td3.validate();
   loop.validate();
   const double steps = sim.physics_hz / loop.control_hz;
   require(std::abs(steps - std::round(steps)) < 1e-9 && steps >= 1.0, "loop.control_hz",
@@ -121,6 +122,18 @@ std::map<std::string, Section> sections(ExplorationConfig& c) {
                      {"max_lookahead_dist", set(c.controller.max_lookahead_dist)},
                      {"goal_tolerance", set(c.controller.goal_tolerance)},
                      {"rotate_to_heading_min_angle", set(c.controller.rotate_to_heading_min_angle)}};
+  s["td3_controller"] = {{"goal_mode", [&c](const YAML::Node& n) {
+                            c.td3.goal_mode = parse_goal_mode(n.as<std::string>(), "td3_controller.goal_mode");
+                          }},
+                         {"lookahead", set(c.td3.lookahead)},
+                         {"visible_carrot", set(c.td3.visible_carrot)},
+                         {"min_lookahead", set(c.td3.min_lookahead)},
+                         {"rotate_to_heading_angle", set(c.td3.rotate_to_heading_angle)},
+                         {"rotate_to_heading_omega", set(c.td3.rotate_to_heading_omega)},
+                         {"safety_filter", set(c.td3.safety_filter)},
+                         {"safety_horizon_s", set(c.td3.safety_horizon_s)},
+                         {"safety_distance", set(c.td3.safety_distance)},
+                         {"safety_radius", set(c.td3.collision.robot_radius)}};
   s["loop"] = {{"control_hz", set(c.loop.control_hz)},
                {"map_update_period_s", set(c.loop.map_update_period_s)},
                {"reselect_period_s", set(c.loop.reselect_period_s)},

@@ -30,6 +30,10 @@ TEST(ExplorationConfig, ShippedDefaultsFileEqualsCompiledDefaults) {
   shifted.selector = "nf";
   shifted.mapper = "octomap";
   shifted.sim.obstacles.motion = DynamicObstaclesConfig::Motion::Patrol;
+  shifted.td3.goal_mode = Td3ControllerConfig::GoalMode::Frontier;
+  shifted.td3.lookahead = 2.0;
+  shifted.td3.safety_filter = false;
+  shifted.td3.collision.robot_radius = 0.3;
   const ExplorationConfig loaded = load_exploration_config(path, shifted);
   const ExplorationConfig defaults;
   EXPECT_EQ(loaded.sim.lidar.range_max, defaults.sim.lidar.range_max);
@@ -44,6 +48,24 @@ TEST(ExplorationConfig, ShippedDefaultsFileEqualsCompiledDefaults) {
   EXPECT_EQ(loaded.mapper, defaults.mapper);
   EXPECT_EQ(loaded.sim.obstacles.motion, defaults.sim.obstacles.motion);
   EXPECT_EQ(loaded.loop.time_limit_s, defaults.loop.time_limit_s);
+  EXPECT_EQ(loaded.td3.goal_mode, defaults.td3.goal_mode);
+  EXPECT_EQ(loaded.td3.lookahead, defaults.td3.lookahead);
+  EXPECT_EQ(loaded.td3.safety_filter, defaults.td3.safety_filter);
+  EXPECT_EQ(loaded.td3.collision.robot_radius, defaults.td3.collision.robot_radius);
+}
+
+TEST(ExplorationConfig, Td3ControllerSection) {
+  const std::string good = write_temp("td3.yaml", "td3_controller:\n  goal_mode: frontier\n  safety_radius: 0.25\n");
+  const ExplorationConfig c = load_exploration_config(good);
+  EXPECT_EQ(c.td3.goal_mode, Td3ControllerConfig::GoalMode::Frontier);
+  EXPECT_DOUBLE_EQ(c.td3.collision.robot_radius, 0.25);
+  const std::string bad = write_temp("td3_bad.yaml", "td3_controller:\n  goal_mode: sideways\n");
+  try {
+    load_exploration_config(bad);
+    FAIL();
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("td3_controller.goal_mode"), std::string::npos) << e.what();
+  }
 }
 
 TEST(ExplorationConfig, UnknownKeysAndBadValuesNameFileAndField) {

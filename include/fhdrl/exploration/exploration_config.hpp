@@ -1,6 +1,7 @@
 #pragma once
 /// Everything one exploration trial is configured by, with the defaults of `fhdrl_explore`.
 #include <fhdrl/control/regulated_pure_pursuit.hpp>
+#include <fhdrl/control/td3_controller.hpp>
 #include <fhdrl/frontier/frontier_detector.hpp>
 #include <fhdrl/mapping/mapper.hpp>
 #include <fhdrl/planning/astar.hpp>
@@ -53,6 +54,9 @@ struct ExplorationConfig {
   HeuristicConfig heuristic;
   PlannerConfig planner;
   RppConfig controller;
+  /// The policy controller (`--controller td3`); its observation comes from the weights file and
+  /// its goal_tolerance from controller.goal_tolerance.
+  Td3ControllerConfig td3;
   LoopConfig loop;
   /// Validates every member; throws ParameterError naming the field and the bad value.
   void validate() const;
@@ -60,7 +64,7 @@ struct ExplorationConfig {
 
 /// Reads a YAML file over `base`: every key present overrides the field of the same name
 /// (sections sim, robot, lidar, obstacles, mapping, inflation, frontier, heuristic, planner,
-/// controller, loop). Unknown keys are errors (FormatError naming the file and key), so a typo
+/// controller, td3_controller, loop). Unknown keys are errors (FormatError naming the file and key), so a typo
 /// never silently falls back to a default.
 ExplorationConfig load_exploration_config(const std::string& yaml_path, const ExplorationConfig& base = {});
 
