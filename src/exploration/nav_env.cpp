@@ -44,6 +44,11 @@ void RewardConfig::validate() const {
   require(std::isfinite(proximity_range) && proximity_range > 0.0, "reward.proximity_range", "> 0 metres",
           proximity_range);
   require(std::isfinite(proximity_cost) && proximity_cost >= 0.0, "reward.proximity_cost", ">= 0", proximity_cost);
+  require(std::isfinite(approach_cost) && approach_cost >= 0.0, "reward.approach_cost", ">= 0", approach_cost);
+  require(std::isfinite(approach_range) && approach_range > 0.0, "reward.approach_range", "> 0 metres",
+          approach_range);
+  require(std::isfinite(approach_speed) && approach_speed > 0.0, "reward.approach_speed", "> 0 m/s",
+          approach_speed);
   require(std::isfinite(goal_reward), "reward.goal_reward", "finite", goal_reward);
   require(std::isfinite(collision_penalty), "reward.collision_penalty", "finite", collision_penalty);
   require(std::isfinite(drl_goal_reward), "reward.drl_goal_reward", "finite", drl_goal_reward);
@@ -69,7 +74,7 @@ double compute_reward(const RewardConfig& c, const RewardInputs& in) {
       const double proximity =
           in.min_range < c.proximity_range ? (c.proximity_range - in.min_range) / c.proximity_range : 0.0;
       return c.progress_gain * (in.previous_distance - in.distance) - c.turn_cost * std::abs(in.omega) / in.max_omega -
-             c.time_cost - c.proximity_cost * proximity;
+             c.time_cost - c.proximity_cost * proximity - c.approach_cost * in.approach;
     }
     case RewardKind::DrlNav: {
       if (in.collided) return c.drl_collision_penalty;
@@ -256,11 +261,29 @@ const float* NavEnv::reset(std::uint64_t episode_seed) {
   steps_ = 0;
   ended_ = false;
   observation_.reset_history();
+  previous_pooled_.resize(static_cast<std::size_t>(config_.observation.sectors));
+  observation_.pool_scan(sim_->last_scan(), previous_pooled_.data());
   observation_.build(sim_->last_scan(), sim_->pose(), goal_, previous_command_, obs_.data());
   return obs_.data();
 }
 
 void NavEnv::set_goal_max(double metres) { goal_max_ = std::clamp(metres, config_.goal_min, config_.goal_max); }
+
+double NavEnv::approach(const LaserScan& scan) {
+  pooled_.resize(previous_pooled_.size());
+  observation_.pool_scan(scan, pooled_.data());
+  const RewardConfig& r = config_.reward;
+  const double range_max = config_.observation.range_max;
+  double worst = 0.0;
+  for (std::size_t k = 0; k < pooled_.size(); ++k) {
+    const double range = pooled_[k] * range_max;
+    const double closing = (previous_pooled_[k] - pooled_[k]) * range_max / config_.action_period;
+    const double nearness = std::max(0.0, 1.0 - range / r.approach_range);
+    worst = std::max(worst, std::clamp(closing / r.approach_speed, 0.0, 1.0) * nearness);
+  }
+  std::swap(pooled_, previous_pooled_);
+  return worst;
+}
 
 double NavEnv::goal_distance() const { return (goal_ - sim_->pose().position()).norm(); }
 
@@ -289,6 +312,7 @@ NavStep NavEnv::step(const float* action) {
   in.distance = distance;
   in.min_range = min_range;
   in.collision_range = config_.collision_range;
+  in.approach = config_.reward.approach_cost > 0.0 ? approach(scan) : 0.0;
   in.collided = sim_->collisions() > collisions_before || sim_->in_contact() || min_range < config_.collision_range;
   in.reached = !in.collided && distance < config_.goal_tolerance;
 

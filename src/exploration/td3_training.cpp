@@ -123,6 +123,9 @@ Td3TrainingConfig load_td3_training_config(const std::string& yaml_path, Td3Trai
         {"time_cost", set(c.env.reward.time_cost)},
         {"proximity_range", set(c.env.reward.proximity_range)},
         {"proximity_cost", set(c.env.reward.proximity_cost)},
+        {"approach_cost", set(c.env.reward.approach_cost)},
+        {"approach_range", set(c.env.reward.approach_range)},
+        {"approach_speed", set(c.env.reward.approach_speed)},
         {"goal_reward", set(c.env.reward.goal_reward)},
         {"collision_penalty", set(c.env.reward.collision_penalty)},
         {"drl_goal_reward", set(c.env.reward.drl_goal_reward)},
@@ -230,7 +233,11 @@ std::map<std::string, std::string> training_metadata(const Td3TrainingConfig& c,
     case RewardKind::Progress:
       reward << "progress: " << r.progress_gain << "*(d_prev-d) - " << r.turn_cost << "*|omega|/max_omega - "
              << r.time_cost << " - " << r.proximity_cost << "*max(0," << r.proximity_range << "-min_range)/"
-             << r.proximity_range << "; goal " << r.goal_reward << ", collision " << r.collision_penalty;
+             << r.proximity_range;
+      if (r.approach_cost > 0.0)
+        reward << " - " << r.approach_cost << "*max_sector(clamp(closing/" << r.approach_speed << ",0,1)*max(0,1-range/"
+               << r.approach_range << "))";
+      reward << "; goal " << r.goal_reward << ", collision " << r.collision_penalty;
       break;
     case RewardKind::DrlNav:
       reward << "drl_nav: v/max_v/2 - |omega|/max_omega/2 - max(0,1-min_range)/2; goal " << r.drl_goal_reward

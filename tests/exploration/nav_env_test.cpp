@@ -191,6 +191,40 @@ TEST(Reward, ProgressTerms) {
   EXPECT_DOUBLE_EQ(compute_reward(c, in), c.goal_reward);
   in.collided = true;
   EXPECT_DOUBLE_EQ(compute_reward(c, in), c.collision_penalty);
+  in.collided = in.reached = false;
+  in.min_range = 2.0;
+  in.approach = 0.6;
+  c.approach_cost = 0.5;
+  EXPECT_NEAR(compute_reward(c, in), 10 * 0.05 - 0.1 * 0.5 - 0.05 - 0.5 * 0.6, 1e-12);
+}
+
+TEST(NavEnv, ApproachCostGrowsAsAWallComesNearFast) {
+  // Full speed straight on: once a wall is within approach_range, closing at ~0.26 m/s of 0.5,
+  // the approach term is about 0.52 * (1 - range); standing still it is 0.
+  NavEnvConfig c = empty_arena_config();
+  c.reward.approach_cost = 1.0;
+  c.reward.proximity_cost = 0.0;
+  c.reward.turn_cost = c.reward.time_cost = c.reward.progress_gain = 0.0;
+  NavEnv env(c);
+  const float forward[2] = {1.0f, 0.0f};
+  const float stop[2] = {-1.0f, 0.0f};
+  bool saw_cost = false;
+  for (std::uint64_t e = 0; e < 4 && !saw_cost; ++e) {
+    env.reset(training_episode_seed(4, e));
+    NavStep s = env.step(stop);
+    EXPECT_DOUBLE_EQ(s.reward, 0.0) << "nothing moves: no approach";
+    for (int i = 0; i < 200 && s.outcome == EpisodeOutcome::Running; ++i) {
+      s = env.step(forward);
+      if (s.outcome != EpisodeOutcome::Running) break;
+      const double ahead = s.obs[0] * c.observation.range_max;  // sector 0: straight ahead
+      EXPECT_LE(s.reward, 1e-12);
+      if (ahead < 0.7 && ahead > 0.3) {
+        saw_cost = true;
+        EXPECT_NEAR(-s.reward, 0.26 / 0.5 * (1.0 - ahead), 0.12) << "wall " << ahead << " m ahead";
+      }
+    }
+  }
+  EXPECT_TRUE(saw_cost) << "no episode drove at a wall";
 }
 
 TEST(Reward, DrlNavTerms) {

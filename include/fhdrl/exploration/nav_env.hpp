@@ -36,6 +36,12 @@ struct RewardConfig {
   double time_cost = 0.05;            ///< per step
   double proximity_range = 0.5;       ///< metres; below it a proximity cost grows linearly
   double proximity_cost = 1.0;        ///< at zero range, per step
+  /// Approach cost: per step, approach_cost * the largest over lidar sectors of
+  /// clamp(closing speed / approach_speed, 0, 1) * max(0, 1 - range / approach_range): something
+  /// coming nearer fast and close costs before it hits (0 disables; the 24 sectors of observation).
+  double approach_cost = 0.0;
+  double approach_range = 1.0;        ///< metres
+  double approach_speed = 0.5;        ///< m/s of closing speed that counts fully
   double goal_reward = 20.0;
   double collision_penalty = -30.0;
   // DrlNav form.
@@ -58,6 +64,7 @@ struct RewardInputs {
   double distance = 0;          ///< goal distance after the step, metres
   double min_range = 10.0;      ///< smallest lidar return after the step, metres
   double collision_range = 0.22;///< T_c, metres
+  double approach = 0.0;        ///< in [0, 1]: see RewardConfig::approach_cost
   bool reached = false;
   bool collided = false;
 };
@@ -151,6 +158,7 @@ class NavEnv {
 
  private:
   bool draw_start_and_goal(Rng& rng);
+  double approach(const LaserScan& scan);
 
   NavEnvConfig config_;
   PolicyObservation observation_;
@@ -163,6 +171,7 @@ class NavEnv {
   Pose2 start_;
   Vec2 goal_{0.0, 0.0};
   Twist previous_command_;
+  std::vector<float> pooled_, previous_pooled_;  // sectors of this and the previous scan (approach)
   double initial_distance_ = 0.0;
   double previous_distance_ = 0.0;
   int steps_ = 0;
