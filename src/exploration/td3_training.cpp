@@ -35,6 +35,8 @@ void Td3TrainingConfig::validate() const {
           "> 0 metres", curriculum_goal_max);
   require(eval_every >= 0, "training.eval_every", ">= 0", static_cast<double>(eval_every));
   require(eval_episodes >= 1, "training.eval_episodes", ">= 1", eval_episodes);
+  require(eval_dynamic_obstacles >= -1, "training.eval_dynamic_obstacles", ">= -1 (-1: env's count)",
+          eval_dynamic_obstacles);
   require(checkpoint_every >= 0, "training.checkpoint_every", ">= 0", static_cast<double>(checkpoint_every));
   require(log_every >= 1, "training.log_every", ">= 1", static_cast<double>(log_every));
 }
@@ -154,6 +156,7 @@ Td3TrainingConfig load_td3_training_config(const std::string& yaml_path, Td3Trai
         {"curriculum_steps", set(c.curriculum_steps)},
         {"eval_every", set(c.eval_every)},
         {"eval_episodes", set(c.eval_episodes)},
+        {"eval_dynamic_obstacles", set(c.eval_dynamic_obstacles)},
         {"checkpoint_every", set(c.checkpoint_every)},
         {"log_every", set(c.log_every)},
         {"seed", set(c.seed)}}},
@@ -319,7 +322,9 @@ EvalResult train_td3(Td3TrainingConfig config, const TrainingOutputs& outputs, s
                                      "mean_return"});
 
   NavEnv env(config.env);
-  NavEnv eval_env(config.env);
+  NavEnvConfig eval_env_config = config.env;
+  if (config.eval_dynamic_obstacles >= 0) eval_env_config.sim.obstacles.count = config.eval_dynamic_obstacles;
+  NavEnv eval_env(eval_env_config);
   // Checkpoints are picked on this stream; `fhdrl_train --eval` defaults to the stream of the run's
   // seed itself, so the figures reported for a shipped checkpoint never come from the episodes
   // that chose it.

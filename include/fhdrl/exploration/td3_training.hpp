@@ -27,6 +27,10 @@ struct Td3TrainingConfig {
   std::int64_t curriculum_steps = 0;
   std::int64_t eval_every = 25000;     ///< steps between evaluations (0: only at the end)
   int eval_episodes = 30;
+  /// Dynamic obstacles in the in-training evaluations (-1: env's own count). Training may use more
+  /// than the evaluation to meet moving obstacles more often; checkpoints are then still picked on
+  /// the evaluation's count.
+  int eval_dynamic_obstacles = -1;
   std::int64_t checkpoint_every = 25000;  ///< steps between checkpoints (0: none)
   std::int64_t log_every = 2000;          ///< steps between progress lines
   std::uint64_t seed = 1;
