@@ -186,7 +186,20 @@ std::string EvalResult::to_json() const {
   j["goals"] = goals;
   j["collisions"] = collisions;
   j["timeouts"] = timeouts;
+  const auto [s_lo, s_hi] = wilson_interval(goals, episodes);
+  const auto [c_lo, c_hi] = wilson_interval(collisions, episodes);
+  j["success_ci95"] = {s_lo, s_hi};
+  j["collision_ci95"] = {c_lo, c_hi};
   return j.dump();
+}
+
+std::pair<double, double> wilson_interval(int successes, int trials, double z) {
+  if (trials <= 0) return {0.0, 1.0};
+  const double n = trials;
+  const double p = successes / n;
+  const double centre = (p + z * z / (2 * n)) / (1 + z * z / n);
+  const double half = z / (1 + z * z / n) * std::sqrt(p * (1 - p) / n + z * z / (4 * n * n));
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
 }
 
 EvalResult evaluate_actor(Mlp& actor, NavEnv& env, int episodes, std::uint64_t seed) {

@@ -57,5 +57,20 @@ TEST(Td3TrainingConfig, ErrorsNameTheFileAndTheKey) {
   EXPECT_THROW(load_td3_training_config("/nonexistent/td3.yaml"), FileError);
 }
 
+TEST(EvalResult, WilsonIntervalByHand) {
+  // 20 of 200: p = 0.1, z = 1.96: centre (0.1 + 3.8416/400) / (1 + 3.8416/200) = 0.107534...,
+  // half 1.96/1.019208 * sqrt(0.09/200 + 3.8416/160000) = 0.041870...
+  const auto [lo, hi] = wilson_interval(20, 200);
+  EXPECT_NEAR(lo, 0.107534 - 0.041870, 2e-5);
+  EXPECT_NEAR(hi, 0.107534 + 0.041870, 2e-5);
+  const auto [zlo, zhi] = wilson_interval(0, 200);
+  EXPECT_DOUBLE_EQ(zlo, 0.0);
+  EXPECT_NEAR(zhi, 3.8416 / 203.8416, 1e-9);  // (z^2/2n)/(1+z^2/n) * 2
+  EvalResult r;
+  r.episodes = 200;
+  r.collisions = 20;
+  EXPECT_NE(r.to_json().find("\"collision_ci95\""), std::string::npos);
+}
+
 }  // namespace
 }  // namespace fhdrl

@@ -8,6 +8,7 @@
 #include <iosfwd>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace fhdrl {
@@ -54,9 +55,14 @@ struct EvalResult {
   double success_rate() const { return episodes ? static_cast<double>(goals) / episodes : 0.0; }
   double collision_rate() const { return episodes ? static_cast<double>(collisions) / episodes : 0.0; }
   double timeout_rate() const { return episodes ? static_cast<double>(timeouts) / episodes : 0.0; }
-  /// One JSON object on one line: episodes, success_rate, collision_rate, timeout_rate, mean_time_s, ...
+  /// One JSON object on one line: episodes, success_rate, collision_rate, timeout_rate, mean_time_s,
+  /// the counts, and 95 % Wilson intervals success_ci95 / collision_ci95 ([lo, hi]).
   std::string to_json() const;
 };
+
+/// Wilson score interval of a binomial proportion (successes of trials) at z standard deviations
+/// (1.96: 95 %); {0, 1} for no trials.
+std::pair<double, double> wilson_interval(int successes, int trials, double z = 1.96);
 
 /// Runs the deterministic actor (obs -> 2 actions in [-1, 1]) for `episodes` episodes seeded by
 /// evaluation_episode_seed(seed, i).
