@@ -5,13 +5,16 @@
 #include <fhdrl/exploration/benchmark.hpp>
 #include <fhdrl/exploration/benchmark_figures.hpp>
 #include <fhdrl/exploration/benchmark_table.hpp>
+#include <fhdrl/exploration/controller_factory.hpp>
 #include <fhdrl/exploration/exploration_config.hpp>
 #include <fhdrl/io/atomic_file.hpp>
 
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -20,6 +23,36 @@
 #include <thread>
 
 namespace {
+
+std::string fnv1a_hex(const std::string& bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (const unsigned char c : bytes) h = (h ^ c) * 0x100000001b3ull;
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (const char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+// What decides a trial's outcome besides (map, method, seed): a resume into the same --out must
+// use the same, or it would mix results of two settings.
+std::string run_settings(const std::string& config_path, double time_limit_s, const std::string& weights) {
+  std::ostringstream s;
+  s << "{\"config\": " << json_string(config_path)
+    << ", \"config_fnv1a\": " << json_string(config_path.empty() ? "" : fnv1a_hex(fhdrl::read_file(config_path)))
+    << ", \"time_limit_s\": " << time_limit_s << ", \"weights\": " << json_string(weights)
+    << ", \"weights_fnv1a\": "
+    << json_string(weights.empty() || !std::filesystem::exists(weights) ? "" : fnv1a_hex(fhdrl::read_file(weights)))
+    << "}\n";
+  return s.str();
+}
 
 std::vector<std::string> split(const std::string& text, char sep) {
   std::vector<std::string> out;
@@ -151,12 +184,21 @@ int main(int argc, char** argv) {
       trials = fhdrl::shard_trials(trials, index, count);
     }
 
+    const bool uses_td3 = std::any_of(methods.begin(), methods.end(),
+                                      [](const fhdrl::BenchmarkMethod& m) { return m.controller == "td3"; });
+    if (uses_td3 && weights.empty()) {
+      // The shipped actor, resolved here (as fhdrl_explore does) so that settings.txt can hash it.
+      weights = fhdrl::default_weights_path(FHDRL_DATA_DIR);
+      if (!std::filesystem::exists(weights)) weights.clear();  // the library's own fallbacks
+    }
+
     ProgressBar bar(isatty(fileno(stderr)) != 0);
     fhdrl::BenchmarkOptions options;
     options.out_dir = out_dir;
     options.jobs = jobs;
     options.retry_failed = retry_failed;
     options.td3_weights = weights;
+    options.settings = run_settings(config_path, config.loop.time_limit_s, uses_td3 ? weights : "");
     fhdrl::BenchmarkProgress last;
     options.on_progress = [&](const fhdrl::BenchmarkProgress& p) {
       last = p;

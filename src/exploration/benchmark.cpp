@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -325,6 +326,22 @@ std::vector<TrialRow> run_benchmark(const std::vector<TrialJob>& jobs, const Exp
   fs::create_directories(options.out_dir, ec);
   if (ec) throw FileError(options.out_dir, "cannot create the directory: " + ec.message());
   const std::string csv_path = options.out_dir + "/trials.csv";
+  if (!options.settings.empty()) {
+    const std::string settings_path = options.out_dir + "/settings.txt";
+    if (fs::exists(settings_path)) {
+      const std::string recorded = read_file(settings_path);
+      auto trimmed = [](std::string s) {
+        while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.pop_back();
+        return s;
+      };
+      if (recorded != options.settings)
+        throw ParameterError("--out", options.out_dir + " holds trials run with other settings (" + settings_path +
+                                          ": " + trimmed(recorded) + "; now: " + trimmed(options.settings) +
+                                          "); rerun with the same --config, --time-limit and --weights, or use another --out");
+    } else {
+      write_file_atomically(settings_path, options.settings);
+    }
+  }
 
   std::vector<TrialRow> existing = read_trials_csv(csv_path);
   if (options.retry_failed && std::any_of(existing.begin(), existing.end(), [](const TrialRow& r) { return r.failed; })) {

@@ -274,6 +274,21 @@ TEST(RunBenchmark, ResumesWithoutDuplicatesRecordsFailuresAndMerges) {
   EXPECT_EQ(last.skipped, 4);
   EXPECT_EQ(last.done, 4);
 
+  // Settings are recorded by the first run that gives them; a resume with others is refused.
+  opt.settings = "{\"time_limit_s\": 60}\n";
+  EXPECT_EQ(run_benchmark(jobs, short_config(), opt).size(), 4u);
+  EXPECT_EQ(read_file(opt.out_dir + "/settings.txt"), opt.settings);
+  EXPECT_EQ(run_benchmark(jobs, short_config(), opt).size(), 4u) << "the same settings resume";
+  BenchmarkOptions other = opt;
+  other.settings = "{\"time_limit_s\": 90}\n";
+  try {
+    run_benchmark(jobs, short_config(), other);
+    FAIL() << "a resume with other settings must be refused";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("settings.txt"), std::string::npos) << e.what();
+  }
+  opt.settings.clear();
+
   // A trial that throws is a failed row, not a crash; --retry-failed reruns it.
   std::vector<TrialJob> bad = plan_trials({map}, {benchmark_method("fh-td3")}, 1);
   opt.td3_weights = dir.str() + "/missing.safetensors";

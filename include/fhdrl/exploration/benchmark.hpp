@@ -120,6 +120,11 @@ struct BenchmarkOptions {
   int jobs = 1;                        ///< worker threads (>= 1)
   bool retry_failed = false;           ///< rerun trials recorded as failed instead of skipping them
   std::string td3_weights;             ///< for td3 methods; empty: the shipped actor
+  /// What decides the trials' outcomes besides (map, method, seed), as text (fhdrl_bench writes
+  /// JSON: config file and its hash, time limit, weights and their hash). Kept in DIR/settings.txt;
+  /// a run into a DIR whose settings differ is refused (ParameterError), so a resume never mixes
+  /// results of two settings. Empty: no check.
+  std::string settings;
   /// Called under a lock after every start and finish (from worker threads); may be empty.
   std::function<void(const BenchmarkProgress&)> on_progress;
   /// Throws ParameterError naming the field.
