@@ -14,7 +14,7 @@ env:
   action_period: 0.2       # s, one action per 5 Hz scan
   episode_time: 60.0       # s
 obstacles:
-  count: 6                 # the paper's 6 dynamic obstacles
+  count: 10                # trained among more than the paper's 6 (evaluated with 6): more encounters per step
   size: 0.3
   speed: 0.2
 observation:
@@ -26,6 +26,7 @@ observation:
   closing_scale: 0.1       # m of approach per 0.2 s action that reads 1
 reward:
   kind: progress
+  approach_cost: 0.5       # per step, for something closing in fast within 1 m (0: off)
 td3:
   actor_hidden: [128, 128]
   critic_hidden: [128, 128]
@@ -43,13 +44,14 @@ noise:
   sigma_min: 0.1
   decay_steps: 150000
 training:
-  total_steps: 400000
+  total_steps: 300000
   start_steps: 5000
   updates_per_step: 1
   curriculum_goal_max: 2.5   # m: training goals start close and reach env.goal_max at curriculum_steps
   curriculum_steps: 80000
-  eval_every: 15000
-  eval_episodes: 50
+  eval_every: 10000
+  eval_episodes: 200         # on the selection stream; picks <stem>_best
+  eval_dynamic_obstacles: 6  # the paper's count
   checkpoint_every: 15000
   log_every: 2500
   seed: 1
