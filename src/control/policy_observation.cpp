@@ -13,7 +13,7 @@ namespace {
 constexpr const char* kObsVersion = "1";
 constexpr const char* kObsLayout = "min_pooled_lidar[sectors],goal_distance,goal_angle,prev_v,prev_omega";
 constexpr const char* kObsLayoutClosing =
-    "min_pooled_lidar[sectors],goal_distance,goal_angle,prev_v,prev_omega,closing_rate[sectors]";
+    "min_pooled_lidar[sectors],goal_distance,goal_angle,prev_v,prev_omega,yaw_aligned_closing_rate[sectors]";
 constexpr const char* kRangeScaling = "min(range,range_max)/range_max; no return or empty sector -> 1";
 constexpr const char* kGoalEncoding =
     "min(d,goal_distance_max)/goal_distance_max; atan2(goal in robot frame, REP-103)/pi";
@@ -91,7 +91,8 @@ PolicyObservationConfig observation_config_from_metadata(const std::map<std::str
   return c;
 }
 
-PolicyObservation::PolicyObservation(const PolicyObservationConfig& config) : config_(config) { config_.validate(); }
+PolicyObservation::PolicyObservation(const PolicyObservationConfig& config)
+    : config_((config.validate(), config)), closing_(config_.sectors, config_.range_max) {}
 
 void PolicyObservation::update_sector_table(const LaserScan& scan) {
   const bool same = beam_sector_.size() == scan.size() && cached_angle_min_ == scan.angle_min &&
@@ -137,17 +138,52 @@ void PolicyObservation::build(const LaserScan& scan, const Pose2& robot, const V
   out[s + 3] = static_cast<float>(std::clamp(previous_command.omega / config_.max_omega, -1.0, 1.0));
   if (!config_.closing_rate) return;
   float* rate = out + s + 4;
-  if (!has_previous_) {
-    std::fill(rate, rate + s, 0.0f);
-    previous_.assign(out, out + s);  // sized once, then reused
-    has_previous_ = true;
-    return;
+  closing_.update(scan, robot.yaw, rate);
+  const float gain = static_cast<float>(1.0 / config_.closing_scale);
+  for (int k = 0; k < s; ++k) rate[k] = std::min(1.0f, std::max(-1.0f, rate[k] * gain));
+}
+
+SectorClosing::SectorClosing(int sectors, double range_max) : sectors_(sectors), range_max_(range_max) {
+  require(sectors >= 1 && sectors <= 360, "observation.sectors", "in [1, 360]", sectors);
+  require(std::isfinite(range_max) && range_max > 0.0, "observation.range_max", "> 0 metres", range_max);
+  now_.assign(static_cast<std::size_t>(sectors), 0.0f);
+  before_.assign(static_cast<std::size_t>(sectors), 0.0f);
+}
+
+int SectorClosing::sector_of(double angle) const {
+  // As PolicyObservation's table: sector 0 centred on the heading, counter-clockwise.
+  const double width = 2.0 * M_PI / sectors_;
+  double a = std::fmod(angle + 0.5 * width + 1e-9, 2.0 * M_PI);
+  if (a < 0.0) a += 2.0 * M_PI;
+  return std::min(sectors_ - 1, static_cast<int>(a / width));
+}
+
+void SectorClosing::update(const LaserScan& scan, double yaw, float* out) {
+  const float cap = static_cast<float>(range_max_);
+  auto pool = [&](const std::vector<float>& ranges, double angle_min, double increment, double shift,
+                  std::vector<float>& pooled) {
+    std::fill(pooled.begin(), pooled.end(), cap);
+    for (std::size_t i = 0; i < ranges.size(); ++i) {
+      const float r = ranges[i];
+      if (!LaserScan::is_hit(r)) continue;
+      float& slot = pooled[static_cast<std::size_t>(sector_of(angle_min + increment * static_cast<double>(i) + shift))];
+      slot = std::min(slot, std::min(cap, std::max(0.0f, r)));
+    }
+  };
+  if (has_previous_) {
+    pool(scan.ranges, scan.angle_min, scan.angle_increment, 0.0, now_);
+    // A previous beam at robot-frame angle a pointed at map angle a + previous_yaw, which the
+    // robot now sees at a + previous_yaw - yaw.
+    pool(previous_ranges_, previous_angle_min_, previous_increment_, wrap_angle(previous_yaw_ - yaw), before_);
+    for (int k = 0; k < sectors_; ++k) out[k] = before_[static_cast<std::size_t>(k)] - now_[static_cast<std::size_t>(k)];
+  } else {
+    std::fill(out, out + sectors_, 0.0f);
   }
-  const float gain = static_cast<float>(config_.range_max / config_.closing_scale);
-  for (int k = 0; k < s; ++k) {
-    rate[k] = std::min(1.0f, std::max(-1.0f, (previous_[static_cast<std::size_t>(k)] - out[k]) * gain));
-    previous_[static_cast<std::size_t>(k)] = out[k];
-  }
+  previous_ranges_.assign(scan.ranges.begin(), scan.ranges.end());
+  previous_angle_min_ = scan.angle_min;
+  previous_increment_ = scan.angle_increment;
+  previous_yaw_ = yaw;
+  has_previous_ = true;
 }
 
 Twist PolicyObservation::action_to_command(const float* action) const {

@@ -176,7 +176,10 @@ OccupancyGrid make_arena(const NavEnvConfig& c, Rng& rng) {
   return grid;
 }
 
-NavEnv::NavEnv(NavEnvConfig config) : config_(std::move(config)), observation_(config_.observation) {
+NavEnv::NavEnv(NavEnvConfig config)
+    : config_(std::move(config)),
+      observation_(config_.observation),
+      closing_(config_.observation.sectors, config_.observation.range_max) {
   config_.validate();
   goal_max_ = config_.goal_max;
   substeps_ = static_cast<int>(std::lround(config_.action_period * config_.sim.physics_hz));
@@ -261,27 +264,29 @@ const float* NavEnv::reset(std::uint64_t episode_seed) {
   steps_ = 0;
   ended_ = false;
   observation_.reset_history();
-  previous_pooled_.resize(static_cast<std::size_t>(config_.observation.sectors));
-  observation_.pool_scan(sim_->last_scan(), previous_pooled_.data());
+  closing_m_.resize(static_cast<std::size_t>(config_.observation.sectors));
+  closing_.reset();
+  closing_.update(sim_->last_scan(), sim_->pose().yaw, closing_m_.data());
   observation_.build(sim_->last_scan(), sim_->pose(), goal_, previous_command_, obs_.data());
   return obs_.data();
 }
 
 void NavEnv::set_goal_max(double metres) { goal_max_ = std::clamp(metres, config_.goal_min, config_.goal_max); }
 
-double NavEnv::approach(const LaserScan& scan) {
-  pooled_.resize(previous_pooled_.size());
-  observation_.pool_scan(scan, pooled_.data());
+double NavEnv::approach(const LaserScan& scan, double yaw) {
+  closing_.update(scan, yaw, closing_m_.data());
   const RewardConfig& r = config_.reward;
-  const double range_max = config_.observation.range_max;
+  const int sectors = config_.observation.sectors;
+  pooled_.resize(closing_m_.size());
+  observation_.pool_scan(scan, pooled_.data());
+  const float* pooled = pooled_.data();
   double worst = 0.0;
-  for (std::size_t k = 0; k < pooled_.size(); ++k) {
-    const double range = pooled_[k] * range_max;
-    const double closing = (previous_pooled_[k] - pooled_[k]) * range_max / config_.action_period;
+  for (int k = 0; k < sectors; ++k) {
+    const double range = pooled[k] * config_.observation.range_max;
+    const double closing = closing_m_[static_cast<std::size_t>(k)] / config_.action_period;
     const double nearness = std::max(0.0, 1.0 - range / r.approach_range);
     worst = std::max(worst, std::clamp(closing / r.approach_speed, 0.0, 1.0) * nearness);
   }
-  std::swap(pooled_, previous_pooled_);
   return worst;
 }
 
@@ -312,7 +317,7 @@ NavStep NavEnv::step(const float* action) {
   in.distance = distance;
   in.min_range = min_range;
   in.collision_range = config_.collision_range;
-  in.approach = config_.reward.approach_cost > 0.0 ? approach(scan) : 0.0;
+  in.approach = config_.reward.approach_cost > 0.0 ? approach(scan, pose.yaw) : 0.0;
   in.collided = sim_->collisions() > collisions_before || sim_->in_contact() || min_range < config_.collision_range;
   in.reached = !in.collided && distance < config_.goal_tolerance;
 

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -123,6 +124,34 @@ TEST(PolicyObservation, ReverseActionScaling) {
   EXPECT_THROW(PolicyObservation().check_metadata(meta, "r.safetensors"), FormatError);
   c.max_reverse_v = -0.1;
   EXPECT_THROW(PolicyObservation{c}, ParameterError);
+}
+
+TEST(PolicyObservation, TurningOnTheSpotIsNoClosingRate) {
+  PolicyObservationConfig c;
+  c.closing_rate = true;
+  PolicyObservation builder(c);
+  // A world seen from the same point: walls at 1 m on the left half of the turn, 2 m on the right,
+  // with some structure. After a 40 deg turn to the left the same world appears 40 beams clockwise.
+  auto world_scan = [](int turn_deg) {
+    LaserScan s = empty_scan();
+    for (int i = 0; i < 360; ++i) {
+      const int world_deg = (i + turn_deg) % 360;
+      s.ranges[static_cast<std::size_t>(i)] = world_deg < 180 ? 1.0f + 0.002f * world_deg : 2.0f;
+    }
+    return s;
+  };
+  float obs[52];
+  builder.build(world_scan(0), Pose2{0.0, 0.0, 0.0}, Vec2(1.0, 0.0), Twist{}, obs);
+  builder.build(world_scan(40), Pose2{0.0, 0.0, 40.0 * M_PI / 180.0}, Vec2(1.0, 0.0), Twist{}, obs);
+  for (int k = 0; k < 24; ++k) EXPECT_NEAR(obs[28 + k], 0.0f, 1e-5) << "sector " << k;
+  // Without the yaw the same pair of scans would read as walls jumping by up to a metre.
+  SectorClosing raw(24, 3.5);
+  float m[24];
+  raw.update(world_scan(0), 0.0, m);
+  raw.update(world_scan(40), 0.0, m);
+  float largest = 0.0f;
+  for (const float v : m) largest = std::max(largest, std::abs(v));
+  EXPECT_GT(largest, 0.5f);
 }
 
 TEST(PolicyObservation, ConfigIsReadBackFromTheMetadata) {

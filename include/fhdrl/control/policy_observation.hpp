@@ -12,8 +12,10 @@
 ///   sectors + 3    previous angular command omega / max_omega, in [-1, 1]
 ///   [sectors + 4, 2 sectors + 4)   only with closing_rate: per sector, how much nearer the pooled
 ///                  range came since the previous build, (r_prev - r) / closing_scale metres,
-///                  clipped to [-1, 1] (0 on the first build after reset_history()). A single
-///                  scan cannot tell a moving obstacle from a wall; this is the velocity cue.
+///                  clipped to [-1, 1] (0 on the first build after reset_history()), where r_prev
+///                  pools the previous scan over the same map-frame directions (SectorClosing:
+///                  the robot's turn is taken out, its own travel is not). A single scan cannot
+///                  tell a moving obstacle from a wall; this is the velocity cue.
 /// Action: two tanh outputs a in [-1, 1]^2, omega = a1 * max_omega and
 ///   v = (a0 + 1) / 2 * max_v                          forward only (max_reverse_v = 0, the paper's), or
 ///   v = a0 * max_v for a0 >= 0, a0 * max_reverse_v below   with reverse.
@@ -66,6 +68,34 @@ inline constexpr const char* kObsClosingScaleKey = "fhdrl.obs.closing_scale";  /
 PolicyObservationConfig observation_config_from_metadata(const std::map<std::string, std::string>& metadata,
                                                          const std::string& path);
 
+/// How much nearer each min-pooled lidar sector came since the previous scan, metres. The previous
+/// scan is re-pooled over the directions of the current sectors in the map frame (its beams shifted
+/// by the yaw change), so turning on the spot reads 0 and only approach (the robot's travel, or an
+/// obstacle's) counts: without this, a 0.36 rad turn per action moves every wall by more than a
+/// 15 deg sector and drowns the cue. Allocates only when the beam count grows.
+class SectorClosing {
+ public:
+  /// sectors as PolicyObservationConfig::sectors; ranges are capped at range_max metres.
+  SectorClosing(int sectors, double range_max);
+  /// Forget the previous scan: the next update() reads 0 everywhere.
+  void reset() { has_previous_ = false; }
+  /// Writes `sectors` values, previous minus current pooled range in metres (positive: nearer),
+  /// and keeps this scan. yaw: robot heading in the map frame, radians.
+  void update(const LaserScan& scan, double yaw, float* out);
+
+ private:
+  int sector_of(double robot_frame_angle) const;
+
+  int sectors_;
+  double range_max_;
+  std::vector<float> previous_ranges_;
+  double previous_angle_min_ = 0.0;
+  double previous_increment_ = 0.0;
+  double previous_yaw_ = 0.0;
+  bool has_previous_ = false;
+  std::vector<float> now_, before_;
+};
+
 /// Builds observations; keeps the beam -> sector table of the last scan layout, so repeated
 /// calls with the same scan geometry do not allocate.
 class PolicyObservation {
@@ -86,7 +116,7 @@ class PolicyObservation {
 
   /// Forget the previous scan (a new episode, or the robot was teleported): the next build reads
   /// a closing rate of 0.
-  void reset_history() { has_previous_ = false; }
+  void reset_history() { closing_.reset(); }
 
   /// Policy action (two values in [-1, 1], clipped) -> robot-frame command, m/s and rad/s.
   Twist action_to_command(const float* action) const;
@@ -107,8 +137,7 @@ class PolicyObservation {
 
   PolicyObservationConfig config_;
   std::vector<int> beam_sector_;  // sector of each beam of the cached scan layout
-  std::vector<float> previous_;   // pooled sectors of the previous build (closing_rate)
-  bool has_previous_ = false;
+  SectorClosing closing_;
   double cached_angle_min_ = 0.0;
   double cached_increment_ = 0.0;
 };

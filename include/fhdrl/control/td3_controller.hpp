@@ -76,6 +76,8 @@ class Td3Controller : public Controller {
   Vec2 last_goal() const { return last_goal_; }
   /// The command the policy itself chose at its last action (before the safety filter), robot frame.
   Twist policy_command() const { return policy_command_; }
+  /// The observation of the last action period (obs_dim floats; see PolicyObservation).
+  const std::vector<float>& last_observation() const { return obs_; }
   /// Actions the policy took since reset(); the filter's interventions since reset().
   std::int64_t actions() const { return actions_; }
   std::int64_t interventions() const { return interventions_; }

@@ -158,7 +158,7 @@ class NavEnv {
 
  private:
   bool draw_start_and_goal(Rng& rng);
-  double approach(const LaserScan& scan);
+  double approach(const LaserScan& scan, double yaw);
 
   NavEnvConfig config_;
   PolicyObservation observation_;
@@ -171,7 +171,8 @@ class NavEnv {
   Pose2 start_;
   Vec2 goal_{0.0, 0.0};
   Twist previous_command_;
-  std::vector<float> pooled_, previous_pooled_;  // sectors of this and the previous scan (approach)
+  SectorClosing closing_;        // approach cost: per-sector closing of the lidar, metres per action
+  std::vector<float> closing_m_, pooled_;
   double initial_distance_ = 0.0;
   double previous_distance_ = 0.0;
   int steps_ = 0;
