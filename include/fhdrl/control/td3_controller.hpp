@@ -42,7 +42,10 @@ struct Td3ControllerConfig {
   bool safety_filter = true;
   double safety_horizon_s = 0.6;  ///< seconds
   double safety_distance = 0.25;  ///< metres
-  CollisionCheckConfig collision;
+  /// The disc the safety filter checks: 2 cm beyond the 0.21 m circumscribed radius, because the
+  /// robot's mapped wall can sit a cell off the true one; at 0.21 the box corners touched wall ends
+  /// in the maze (2 contacts in scenario III seed 3 with the first shipped actor, 0 at 0.23).
+  CollisionCheckConfig collision{0.23, false};
 
   /// Throws ParameterError naming the field and the bad value.
   void validate() const;
