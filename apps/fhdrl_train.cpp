@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   std::uint64_t seed = 0;
   int episodes = 200;
   int dynamic_obstacles = -1;
+  std::string baseline;
   app.add_option("--config", config_path, "training YAML (configs/td3.yaml)")->check(CLI::ExistingFile);
   app.add_option("--steps", steps, "environment steps (overrides training.total_steps)");
   auto* seed_opt = app.add_option("--seed", seed, "seed of the run, or of the evaluation episodes");
@@ -24,6 +25,10 @@ int main(int argc, char** argv) {
   app.add_option("--resume", resume_dir, "checkpoint dir to continue training from")->check(CLI::ExistingDirectory);
   app.add_option("--eval", eval_path, "evaluate this actor instead of training")->check(CLI::ExistingFile);
   app.add_option("--episodes", episodes, "evaluation episodes")->check(CLI::PositiveNumber);
+  app.add_option("--eval-baseline", baseline,
+                 "evaluate a fixed policy instead of an actor: 'stop' (stand still for the whole episode: how often "
+                 "the moving obstacles hit a robot that does nothing)")
+      ->check(CLI::IsMember({"stop"}));
   app.add_option("--dynamic-obstacles", dynamic_obstacles, "dynamic obstacle count (overrides the config)")
       ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
@@ -34,6 +39,18 @@ int main(int argc, char** argv) {
     if (steps > 0) config.total_steps = steps;
     if (dynamic_obstacles >= 0) config.env.sim.obstacles.count = dynamic_obstacles;
 
+    if (!baseline.empty()) {
+      if (!eval_path.empty()) throw fhdrl::ParameterError("--eval-baseline", "evaluates instead of --eval; give one");
+      config.env.maps.clear();
+      for (const auto& p : config.map_paths) config.env.maps.push_back(fhdrl::load_map(p).grid);
+      config.env.observation.max_reverse_v = 0.0;  // a0 = -1 is a stop
+      fhdrl::NavEnv env(config.env);
+      fhdrl::Mlp stop({env.obs_dim(), 2}, {fhdrl::Activation::tanh()});  // zero weights
+      stop.layer(0).bias(0) = -20.0f;                                   // a0 = tanh(-20) = -1: v = 0
+      const std::uint64_t eval_seed = seed_opt->count() ? seed : config.seed;
+      std::cout << fhdrl::evaluate_actor(stop, env, episodes, eval_seed).to_json() << std::endl;
+      return 0;
+    }
     if (!eval_path.empty()) {
       fhdrl::LoadedMlp loaded = fhdrl::load_mlp_with_metadata(eval_path);
       // Observe as the actor was trained to (its metadata), whatever the config says.
