@@ -14,19 +14,15 @@ env:
   action_period: 0.2       # s, one action per 5 Hz scan
   episode_time: 60.0       # s
 obstacles:
-  count: 10                # trained among more than the paper's 6 (evaluated with 6): more encounters per step
+  count: 6                 # the paper's 6 dynamic obstacles
   size: 0.3
   speed: 0.2
 observation:
   sectors: 24              # 360 beams min-pooled to 15 deg sectors
   range_max: 3.5
   goal_distance_max: 5.0
-  max_reverse_v: 0.13      # m/s backwards at a0 = -1 (half the forward limit); 0: never reverse
-  closing_rate: true       # + 24 per-sector closing rates: a velocity cue for the moving obstacles
-  closing_scale: 0.1       # m of approach per 0.2 s action that reads 1
 reward:
   kind: progress
-  approach_cost: 0.5       # per step, for something closing in fast within 1 m (0: off)
 td3:
   actor_hidden: [128, 128]
   critic_hidden: [128, 128]
@@ -42,16 +38,15 @@ td3:
 noise:
   sigma_start: 0.6
   sigma_min: 0.1
-  decay_steps: 150000
+  decay_steps: 120000
 training:
   total_steps: 300000
   start_steps: 5000
   updates_per_step: 1
   curriculum_goal_max: 2.5   # m: training goals start close and reach env.goal_max at curriculum_steps
   curriculum_steps: 80000
-  eval_every: 10000
-  eval_episodes: 200         # on the selection stream; picks <stem>_best
-  eval_dynamic_obstacles: 6  # the paper's count
+  eval_every: 15000
+  eval_episodes: 50
   checkpoint_every: 15000
   log_every: 2500
   seed: 1
