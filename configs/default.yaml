@@ -77,7 +77,7 @@ td3_controller:                # --controller td3 (observation layout: from the 
   safety_filter: true          # veto commands whose arc enters the inscribed band
   safety_horizon_s: 0.6        # s of the arc checked
   safety_distance: 0.25        # m of the arc checked at most
-  safety_radius: 0.23          # m, the disc checked against the costmap (circumscribed 0.21 + 2 cm)
+  safety_radius: 0.22          # m, the disc checked against the costmap (circumscribed 0.21 + 1 cm)
 loop:
   control_hz: 20.0
   map_update_period_s: 0.5

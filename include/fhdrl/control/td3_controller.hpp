@@ -42,10 +42,11 @@ struct Td3ControllerConfig {
   bool safety_filter = true;
   double safety_horizon_s = 0.6;  ///< seconds
   double safety_distance = 0.25;  ///< metres
-  /// The disc the safety filter checks: 2 cm beyond the 0.21 m circumscribed radius, because the
-  /// robot's mapped wall can sit a cell off the true one; at 0.21 the box corners touched wall ends
-  /// in the maze (2 contacts in scenario III seed 3 with the first shipped actor, 0 at 0.23).
-  CollisionCheckConfig collision{0.23, false};
+  /// The disc the safety filter checks: 1 cm beyond the 0.21 m circumscribed radius, because the
+  /// robot's mapped wall can sit a cell off the true one. Over the 30 fh-td3 trials of the paper
+  /// benchmark: 0.21 -> up to 2 contacts per trial (wall ends), 0.23 -> two trials stalled before
+  /// narrow passages (80 and 96 % explored), 0.22 -> all >= 99 % and 0.1 contacts per trial.
+  CollisionCheckConfig collision{0.22, false};
 
   /// Throws ParameterError naming the field and the bad value.
   void validate() const;
