@@ -11,7 +11,17 @@
 #include <sstream>
 
 int main(int argc, char** argv) {
-  CLI::App app{"Train the FH-DRL TD3 local-navigation policy, or evaluate a trained actor"};
+  CLI::App app{"Train the FH-DRL TD3 local-navigation policy in the simulator, or evaluate a trained actor"};
+  app.footer(
+      "Examples:\n"
+      "  fhdrl_train --config configs/td3.yaml --seed 1 --out out/td3/td3_actor.safetensors\n"
+      "      progress every training.log_every steps; beside --out: <stem>_episodes.csv, _losses.csv,\n"
+      "      _eval.csv, _best.safetensors (best in-training evaluation) and _checkpoint/ (for --resume)\n"
+      "  fhdrl_train --eval weights/td3_actor.safetensors --episodes 200 --dynamic-obstacles 6\n"
+      "      one JSON line: success/collision/timeout rates with 95 % intervals, on evaluation episodes\n"
+      "      never used in training (--seed picks the stream; the observation layout comes from the file)\n"
+      "  fhdrl_train --eval-baseline stop --dynamic-obstacles 6     how often a robot that stays put is hit\n"
+      "Bad input (missing or corrupt files, out-of-range options) exits non-zero with a message naming it.");
   std::string config_path, out_path, resume_dir, eval_path;
   std::int64_t steps = 0;
   std::uint64_t seed = 0;
