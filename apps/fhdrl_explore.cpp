@@ -87,7 +87,10 @@ int main(int argc, char** argv) {
       "Selectors: fh (the FH-DRL paper: h = gamma*D + (1-gamma)*O), fh-as-coded (the authors' ROS 2 code),\n"
       "nf (nearest frontier), cfe (utility/cost), gdae (GDAE's heuristic without global goal).\n\n"
       "Example:\n  fhdrl_explore --map data/maps/scenario3.yaml --selector nf --seed 2 --out out/nf_s3\n"
-      "writes out/nf_s3/summary.json, timeline.csv and trajectory.png."};
+      "writes out/nf_s3/summary.json (metrics and every collision), timeline.csv and trajectory.png.\n\n"
+      "Controllers: classical (A* + Regulated Pure Pursuit) or td3 (the trained policy; its goal mode\n"
+      "carrot|frontier and safety filter are in the td3_controller section of --config, see\n"
+      "configs/default.yaml)."};
   std::string map_path = default_map();
   std::string selector = "fh";
   std::string controller = "classical";
