@@ -1,10 +1,11 @@
 #include <fhdrl/core/error.hpp>
 #include <fhdrl/exploration/exploration_config.hpp>
 
+#include "exploration/yaml_sections.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
-#include <functional>
 #include <map>
 
 namespace fhdrl {
@@ -53,13 +54,8 @@ void ExplorationConfig::validate() const {
 namespace {
 
 // One table of YAML keys per section: adding a field means adding one line here.
-using Setter = std::function<void(const YAML::Node&)>;
-using Section = std::map<std::string, Setter>;
-
-template <typename T>
-Setter set(T& field) {
-  return [&field](const YAML::Node& node) { field = node.as<T>(); };
-}
+using yaml_sections::Section;
+using yaml_sections::set;
 
 std::map<std::string, Section> sections(ExplorationConfig& c) {
   std::map<std::string, Section> s;
@@ -155,36 +151,10 @@ std::map<std::string, Section> sections(ExplorationConfig& c) {
 }  // namespace
 
 ExplorationConfig load_exploration_config(const std::string& yaml_path, const ExplorationConfig& base) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(yaml_path);
-  } catch (const YAML::BadFile&) {
-    throw FileError(yaml_path, "cannot open the config file");
-  } catch (const YAML::Exception& e) {
-    throw FormatError(yaml_path, std::string("malformed YAML: ") + e.what());
-  }
+  const YAML::Node root = yaml_sections::load_file(yaml_path, "config file");
   ExplorationConfig config = base;
   if (root.IsNull()) return config;
-  if (!root.IsMap()) throw FormatError(yaml_path, "expected a mapping of sections at the top level");
-  auto table = sections(config);
-  for (const auto& section : root) {
-    const auto name = section.first.as<std::string>();
-    const auto it = table.find(name);
-    if (it == table.end()) throw FormatError(yaml_path, "unknown section '" + name + "'");
-    if (!section.second.IsMap()) throw FormatError(yaml_path, "section '" + name + "' must be a mapping");
-    for (const auto& entry : section.second) {
-      const auto key = entry.first.as<std::string>();
-      const auto setter = it->second.find(key);
-      if (setter == it->second.end()) throw FormatError(yaml_path, "unknown key '" + name + "." + key + "'");
-      try {
-        setter->second(entry.second);
-      } catch (const YAML::Exception&) {
-        throw FormatError(yaml_path, "'" + name + "." + key + "' has the wrong type");
-      } catch (const ParameterError& e) {
-        throw FormatError(yaml_path, e.what());
-      }
-    }
-  }
+  yaml_sections::apply(root, sections(config), yaml_path);
   try {
     config.validate();
   } catch (const ParameterError& e) {

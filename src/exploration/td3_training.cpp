@@ -4,6 +4,8 @@
 #include <fhdrl/io/map_io.hpp>
 #include <fhdrl/nn/mlp_io.hpp>
 
+#include "exploration/yaml_sections.hpp"
+
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
@@ -14,7 +16,6 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <ostream>
 #include <sstream>
 
@@ -43,29 +44,8 @@ void Td3TrainingConfig::validate() const {
 
 namespace {
 
-using Setter = std::function<void(const YAML::Node&)>;
-
-template <typename T>
-Setter set(T& field) {
-  return [&field](const YAML::Node& n) { field = n.as<T>(); };
-}
-
-void apply_section(const YAML::Node& node, const std::string& section, const std::map<std::string, Setter>& setters,
-                   const std::string& path) {
-  if (!node.IsMap()) throw FormatError(path, "section '" + section + "' must be a map");
-  for (const auto& kv : node) {
-    const std::string key = kv.first.as<std::string>();
-    const auto it = setters.find(key);
-    if (it == setters.end()) throw FormatError(path, "unknown key '" + section + "." + key + "'");
-    try {
-      it->second(kv.second);
-    } catch (const YAML::Exception& e) {
-      throw FormatError(path, "bad value for '" + section + "." + key + "': " + e.what());
-    } catch (const ParameterError& e) {
-      throw FormatError(path, "bad value for '" + section + "." + key + "': " + e.what());
-    }
-  }
-}
+using yaml_sections::Section;
+using yaml_sections::set;
 
 std::string stem_of(const std::string& out_path) {
   std::filesystem::path p(out_path);
@@ -75,17 +55,9 @@ std::string stem_of(const std::string& out_path) {
 }  // namespace
 
 Td3TrainingConfig load_td3_training_config(const std::string& yaml_path, Td3TrainingConfig c) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(yaml_path);
-  } catch (const YAML::BadFile&) {
-    throw FileError(yaml_path, "cannot read the TD3 training config");
-  } catch (const YAML::Exception& e) {
-    throw FormatError(yaml_path, std::string("YAML syntax: ") + e.what());
-  }
-  if (!root.IsMap()) throw FormatError(yaml_path, "expected a map of sections");
+  const YAML::Node root = yaml_sections::load_file(yaml_path, "TD3 training config");
   std::string reward_kind = reward_kind_name(c.env.reward.kind);
-  const std::map<std::string, std::map<std::string, Setter>> sections = {
+  const std::map<std::string, Section> sections = {
       {"env",
        {{"arena_size", set(c.env.arena_size)},
         {"resolution", set(c.env.resolution)},
@@ -161,12 +133,7 @@ Td3TrainingConfig load_td3_training_config(const std::string& yaml_path, Td3Trai
         {"log_every", set(c.log_every)},
         {"seed", set(c.seed)}}},
   };
-  for (const auto& kv : root) {
-    const std::string name = kv.first.as<std::string>();
-    const auto it = sections.find(name);
-    if (it == sections.end()) throw FormatError(yaml_path, "unknown section '" + name + "'");
-    apply_section(kv.second, name, it->second, yaml_path);
-  }
+  yaml_sections::apply(root, sections, yaml_path);
   try {
     c.env.reward.kind = parse_reward_kind(reward_kind, "reward.kind");
   } catch (const ParameterError& e) {
