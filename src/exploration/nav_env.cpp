@@ -277,9 +277,7 @@ double NavEnv::approach(const LaserScan& scan, double yaw) {
   closing_.update(scan, yaw, closing_m_.data());
   const RewardConfig& r = config_.reward;
   const int sectors = config_.observation.sectors;
-  pooled_.resize(closing_m_.size());
-  observation_.pool_scan(scan, pooled_.data());
-  const float* pooled = pooled_.data();
+  const float* pooled = obs_.data();  // this step's observation starts with the pooled sectors
   double worst = 0.0;
   for (int k = 0; k < sectors; ++k) {
     const double range = pooled[k] * config_.observation.range_max;
@@ -317,6 +315,9 @@ NavStep NavEnv::step(const float* action) {
   in.distance = distance;
   in.min_range = min_range;
   in.collision_range = config_.collision_range;
+  previous_command_ = command;
+  previous_distance_ = distance;
+  observation_.build(scan, pose, goal_, previous_command_, obs_.data());
   in.approach = config_.reward.approach_cost > 0.0 ? approach(scan, pose.yaw) : 0.0;
   in.collided = sim_->collisions() > collisions_before || sim_->in_contact() || min_range < config_.collision_range;
   in.reached = !in.collided && distance < config_.goal_tolerance;
@@ -332,10 +333,6 @@ NavStep NavEnv::step(const float* action) {
   out.terminal = in.collided || in.reached;
   out.truncated = out.outcome == EpisodeOutcome::Timeout;
   ended_ = out.terminal || out.truncated;
-
-  previous_command_ = command;
-  previous_distance_ = distance;
-  observation_.build(scan, pose, goal_, previous_command_, obs_.data());
   out.obs = obs_.data();
   return out;
 }

@@ -71,8 +71,12 @@ TEST(NavEnv, ClosingRateStartsAtZeroAndSeesTheWallAhead) {
     // recedes, each by about 0.26 m/s * 0.2 s = 0.052 m per action = 0.52 closing scales.
     const float ahead = obs[s + 4 + 0];
     const float behind = obs[s + 4 + s / 2];
-    if (obs[0] < 0.95f) EXPECT_NEAR(ahead, 0.52f, 0.15f) << "episode " << e;
-    if (obs[s / 2] < 0.95f) EXPECT_NEAR(behind, -0.52f, 0.15f) << "episode " << e;
+    if (obs[0] < 0.95f) {
+      EXPECT_NEAR(ahead, 0.52f, 0.15f) << "episode " << e;
+    }
+    if (obs[s / 2] < 0.95f) {
+      EXPECT_NEAR(behind, -0.52f, 0.15f) << "episode " << e;
+    }
     EXPECT_TRUE(obs[0] < 0.95f || obs[s / 2] < 0.95f) << "an 8 m room has a wall within 3.5 m ahead or behind";
   }
 }

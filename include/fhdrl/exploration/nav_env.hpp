@@ -158,7 +158,7 @@ class NavEnv {
 
  private:
   bool draw_start_and_goal(Rng& rng);
-  double approach(const LaserScan& scan, double yaw);
+  double approach(const LaserScan& scan, double yaw);  // after obs_ holds this step's observation
 
   NavEnvConfig config_;
   PolicyObservation observation_;
@@ -172,7 +172,7 @@ class NavEnv {
   Vec2 goal_{0.0, 0.0};
   Twist previous_command_;
   SectorClosing closing_;        // approach cost: per-sector closing of the lidar, metres per action
-  std::vector<float> closing_m_, pooled_;
+  std::vector<float> closing_m_;
   double initial_distance_ = 0.0;
   double previous_distance_ = 0.0;
   int steps_ = 0;
