@@ -1,11 +1,13 @@
 // fhdrl_train: trains the TD3 navigation policy on NavEnv, or evaluates a trained actor.
 #include <fhdrl/control/policy_observation.hpp>
+#include <fhdrl/control/td3_controller.hpp>
 #include <fhdrl/core/error.hpp>
 #include <fhdrl/exploration/td3_training.hpp>
 #include <fhdrl/io/map_io.hpp>
 #include <fhdrl/nn/mlp_io.hpp>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <iostream>
 #include <sstream>
@@ -19,7 +21,10 @@ int main(int argc, char** argv) {
       "      _eval.csv, _best.safetensors (best in-training evaluation) and _checkpoint/ (for --resume)\n"
       "  fhdrl_train --eval weights/td3_actor.safetensors --episodes 200 --dynamic-obstacles 6\n"
       "      one JSON line: success/collision/timeout rates with 95 % intervals, on evaluation episodes\n"
-      "      never used in training (--seed picks the stream; the observation layout comes from the file)\n"
+      "      never used in training (--seed picks the stream; the observation layout comes from the file),\n"
+      "      of the actor as fhdrl_explore's TD3 controller runs it: behind the lidar dynamic-obstacle\n"
+      "      shield (td3_controller defaults); \"actor_only\" holds the same episodes without it\n"
+      "  fhdrl_train --eval W --no-shield      the bare actor only\n"
       "  fhdrl_train --eval-baseline stop --dynamic-obstacles 6     how often a robot that stays put is hit\n"
       "Bad input (missing or corrupt files, out-of-range options) exits non-zero with a message naming it.");
   std::string config_path, out_path, resume_dir, eval_path;
@@ -28,6 +33,7 @@ int main(int argc, char** argv) {
   int episodes = 200;
   int dynamic_obstacles = -1;
   std::string baseline;
+  bool no_shield = false;
   app.add_option("--config", config_path, "training YAML (configs/td3.yaml)")->check(CLI::ExistingFile);
   app.add_option("--steps", steps, "environment steps (overrides training.total_steps)");
   auto* seed_opt = app.add_option("--seed", seed, "seed of the run, or of the evaluation episodes");
@@ -39,6 +45,7 @@ int main(int argc, char** argv) {
                  "evaluate a fixed policy instead of an actor: 'stop' (stand still for the whole episode: how often "
                  "the moving obstacles hit a robot that does nothing)")
       ->check(CLI::IsMember({"stop"}));
+  app.add_flag("--no-shield", no_shield, "evaluate the bare actor, without the dynamic-obstacle shield");
   app.add_option("--dynamic-obstacles", dynamic_obstacles, "dynamic obstacle count (overrides the config)")
       ->check(CLI::NonNegativeNumber);
   CLI11_PARSE(app, argc, argv);
@@ -70,8 +77,17 @@ int main(int argc, char** argv) {
       for (const auto& p : config.map_paths) config.env.maps.push_back(fhdrl::load_map(p).grid);
       fhdrl::NavEnv env(config.env);
       const std::uint64_t eval_seed = seed_opt->count() ? seed : config.seed;
-      const fhdrl::EvalResult r = fhdrl::evaluate_actor(loaded.mlp, env, episodes, eval_seed);
-      std::cout << r.to_json() << std::endl;
+      const fhdrl::EvalResult bare = fhdrl::evaluate_actor(loaded.mlp, env, episodes, eval_seed);
+      if (no_shield) {
+        std::cout << bare.to_json() << std::endl;
+        return 0;
+      }
+      const fhdrl::PolicyObservationConfig& o = config.env.observation;
+      fhdrl::DynamicShield shield(fhdrl::Td3ControllerConfig{}.dynamic_shield, {o.max_v, o.max_reverse_v, o.max_omega});
+      const fhdrl::EvalResult shielded = fhdrl::evaluate_actor(loaded.mlp, env, episodes, eval_seed, &shield);
+      nlohmann::json j = nlohmann::json::parse(shielded.to_json());
+      j["actor_only"] = nlohmann::json::parse(bare.to_json());
+      std::cout << j.dump() << std::endl;
       return 0;
     }
     if (out_path.empty()) throw fhdrl::ParameterError("--out", "required when training (or pass --eval W)");

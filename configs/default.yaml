@@ -78,6 +78,12 @@ td3_controller:                # --controller td3 (observation layout: from the 
   safety_horizon_s: 0.6        # s of the arc checked
   safety_distance: 0.25        # m of the arc checked at most
   safety_radius: 0.22          # m, the disc checked against the costmap (circumscribed 0.21 + 1 cm)
+  dynamic_shield: true         # track moving obstacles in the lidar; dodge a predicted contact
+  shield_horizon_s: 2.0        # s a command is held in the prediction
+  shield_margin: 0.05          # m beyond robot + obstacle radius that counts as contact
+  shield_reverse_steps: 0      # reverse speeds the shield may pick (0: forward only, as the policy)
+  tracker_max_blob_width: 0.5  # m: wider lidar segments are walls, not moving obstacles
+  tracker_min_speed: 0.06      # m/s: slower tracks count as static
 loop:
   control_hz: 20.0
   map_update_period_s: 0.5

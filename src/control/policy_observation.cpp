@@ -194,6 +194,17 @@ Twist PolicyObservation::action_to_command(const float* action) const {
   return {(a0 + 1.0) * 0.5 * config_.max_v, a1 * config_.max_omega};
 }
 
+void PolicyObservation::command_to_action(const Twist& command, float* action) const {
+  const double v = std::clamp(command.v, -config_.max_reverse_v, config_.max_v);
+  double a0 = 0.0;
+  if (config_.max_reverse_v > 0.0)
+    a0 = v >= 0.0 ? v / config_.max_v : v / config_.max_reverse_v;
+  else
+    a0 = 2.0 * v / config_.max_v - 1.0;
+  action[0] = static_cast<float>(clip_unit(a0));
+  action[1] = static_cast<float>(clip_unit(command.omega / config_.max_omega));
+}
+
 double PolicyObservation::min_range(const LaserScan& scan) {
   double best = std::numeric_limits<double>::infinity();
   for (const float r : scan.ranges)

@@ -26,6 +26,7 @@ void Td3ControllerConfig::validate() const {
   require(std::isfinite(safety_distance) && safety_distance > 0.0, "td3_controller.safety_distance", "> 0 metres",
           safety_distance);
   collision.validate();
+  dynamic_shield.validate();
 }
 
 Td3ControllerConfig::GoalMode parse_goal_mode(const std::string& name, const std::string& field) {
@@ -48,7 +49,9 @@ Td3Controller::Td3Controller(Mlp actor, const std::map<std::string, std::string>
     : config_(validated(config)),
       actor_(std::move(actor)),
       observation_(config_.observation),
-      checker_(config_.collision) {
+      checker_(config_.collision),
+      shield_(config_.dynamic_shield,
+              {config_.observation.max_v, config_.observation.max_reverse_v, config_.observation.max_omega}) {
   observation_.check_metadata(metadata, source);
   if (actor_.input_size() != observation_.obs_dim() || actor_.output_size() != 2)
     throw FormatError(source, "actor has " + std::to_string(actor_.input_size()) + " inputs and " +
@@ -89,9 +92,10 @@ void Td3Controller::reset() {
   path_.clear();
   segment_ = 0;
   last_bucket_ = -1;
-  policy_command_ = sent_command_ = {};
-  actions_ = interventions_ = rotations_ = 0;
+  policy_command_ = action_command_ = sent_command_ = {};
+  actions_ = interventions_ = rotations_ = shield_interventions_ = 0;
   observation_.reset_history();
+  shield_.reset();
 }
 
 ControlOutput Td3Controller::compute(const ControlInput& in) {
@@ -129,8 +133,11 @@ ControlOutput Td3Controller::compute(const ControlInput& in) {
       policy_command_ = observation_.action_to_command(action_);
       ++actions_;
     }
+    shield_.observe(*in.scan, in.pose, in.time);
+    action_command_ = shield_.filter(policy_command_, in.pose);
+    shield_interventions_ += shield_.intervened();
   }
-  out.command = policy_command_;
+  out.command = action_command_;
   if (config_.safety_filter && in.costmap != nullptr &&
       checker_.trajectory_collides(*in.costmap, in.pose, out.command, config_.safety_horizon_s,
                                    config_.safety_distance)) {

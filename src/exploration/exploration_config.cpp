@@ -129,7 +129,13 @@ std::map<std::string, Section> sections(ExplorationConfig& c) {
                          {"safety_filter", set(c.td3.safety_filter)},
                          {"safety_horizon_s", set(c.td3.safety_horizon_s)},
                          {"safety_distance", set(c.td3.safety_distance)},
-                         {"safety_radius", set(c.td3.collision.robot_radius)}};
+                         {"safety_radius", set(c.td3.collision.robot_radius)},
+                         {"dynamic_shield", set(c.td3.dynamic_shield.enabled)},
+                         {"shield_horizon_s", set(c.td3.dynamic_shield.horizon_s)},
+                         {"shield_margin", set(c.td3.dynamic_shield.margin)},
+                         {"shield_reverse_steps", set(c.td3.dynamic_shield.reverse_steps)},
+                         {"tracker_max_blob_width", set(c.td3.dynamic_shield.tracker.max_blob_width)},
+                         {"tracker_min_speed", set(c.td3.dynamic_shield.tracker.min_speed)}};
   s["loop"] = {{"control_hz", set(c.loop.control_hz)},
                {"map_update_period_s", set(c.loop.map_update_period_s)},
                {"reselect_period_s", set(c.loop.reselect_period_s)},

@@ -157,6 +157,8 @@ std::string EvalResult::to_json() const {
   const auto [c_lo, c_hi] = wilson_interval(collisions, episodes);
   j["success_ci95"] = {s_lo, s_hi};
   j["collision_ci95"] = {c_lo, c_hi};
+  j["shield"] = shielded;
+  if (shielded) j["shield_intervention_rate"] = actions ? static_cast<double>(shield_interventions) / actions : 0.0;
   return j.dump();
 }
 
@@ -169,17 +171,29 @@ std::pair<double, double> wilson_interval(int successes, int trials, double z) {
   return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
 }
 
-EvalResult evaluate_actor(Mlp& actor, NavEnv& env, int episodes, std::uint64_t seed) {
+EvalResult evaluate_actor(Mlp& actor, NavEnv& env, int episodes, std::uint64_t seed, DynamicShield* shield) {
   require(actor.input_size() == env.obs_dim() && actor.output_size() == 2, "actor",
           "input size = observation size and 2 outputs", actor.input_size());
   EvalResult r;
+  r.shielded = shield != nullptr;
   double time_sum = 0.0, return_sum = 0.0;
   float action[2];
   for (int e = 0; e < episodes; ++e) {
     const float* obs = env.reset(evaluation_episode_seed(seed, static_cast<std::uint64_t>(e)));
+    if (shield) shield->reset();
     double ret = 0.0;
     for (;;) {
       actor.forward(obs, action);
+      ++r.actions;
+      if (shield) {
+        const Simulation& sim = env.simulation();
+        shield->observe(sim.last_scan(), sim.sensor_pose(), sim.time());
+        const Twist command = shield->filter(env.observation().action_to_command(action), sim.pose());
+        if (shield->intervened()) {
+          env.observation().command_to_action(command, action);
+          ++r.shield_interventions;
+        }
+      }
       const NavStep s = env.step(action);
       ret += s.reward;
       obs = s.obs;

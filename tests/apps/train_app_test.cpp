@@ -52,6 +52,18 @@ TEST(TrainApp, EvalPrintsOneJsonLineWithTheAcceptanceFields) {
   const int goals = j.at("goals"), collisions = j.at("collisions"), timeouts = j.at("timeouts");
   EXPECT_EQ(goals + collisions + timeouts, 4) << "every episode ends one way";
   EXPECT_DOUBLE_EQ(j.at("success_rate").get<double>(), goals / 4.0);
+  // By default the controller's dynamic-obstacle shield is on, and the bare actor's figures of the
+  // same episodes come along; --no-shield prints those alone.
+  EXPECT_TRUE(j.at("shield").get<bool>());
+  ASSERT_TRUE(j.contains("actor_only"));
+  EXPECT_FALSE(j.at("actor_only").at("shield").get<bool>());
+  EXPECT_EQ(j.at("actor_only").at("episodes"), 4);
+  const AppRun bare = run("--eval " + shipped_weights() + " --episodes 4 --dynamic-obstacles 0 --seed 3 --no-shield");
+  ASSERT_EQ(bare.rc, 0) << bare.out;
+  const auto b = nlohmann::json::parse(bare.out);
+  EXPECT_FALSE(b.at("shield").get<bool>());
+  EXPECT_FALSE(b.contains("actor_only"));
+  EXPECT_EQ(b.at("goals"), j.at("actor_only").at("goals"));
 }
 
 TEST(TrainApp, StandStillBaselineTimesOutWithoutObstaclesAndIsHitAmongThem) {

@@ -52,6 +52,12 @@ TEST(ExplorationConfig, ShippedDefaultsFileEqualsCompiledDefaults) {
   EXPECT_EQ(loaded.td3.lookahead, defaults.td3.lookahead);
   EXPECT_EQ(loaded.td3.safety_filter, defaults.td3.safety_filter);
   EXPECT_EQ(loaded.td3.collision.robot_radius, defaults.td3.collision.robot_radius);
+  EXPECT_EQ(loaded.td3.dynamic_shield.enabled, defaults.td3.dynamic_shield.enabled);
+  EXPECT_EQ(loaded.td3.dynamic_shield.horizon_s, defaults.td3.dynamic_shield.horizon_s);
+  EXPECT_EQ(loaded.td3.dynamic_shield.margin, defaults.td3.dynamic_shield.margin);
+  EXPECT_EQ(loaded.td3.dynamic_shield.reverse_steps, defaults.td3.dynamic_shield.reverse_steps);
+  EXPECT_EQ(loaded.td3.dynamic_shield.tracker.max_blob_width, defaults.td3.dynamic_shield.tracker.max_blob_width);
+  EXPECT_EQ(loaded.td3.dynamic_shield.tracker.min_speed, defaults.td3.dynamic_shield.tracker.min_speed);
 }
 
 TEST(ExplorationConfig, Td3ControllerSection) {
@@ -59,6 +65,24 @@ TEST(ExplorationConfig, Td3ControllerSection) {
   const ExplorationConfig c = load_exploration_config(good);
   EXPECT_EQ(c.td3.goal_mode, Td3ControllerConfig::GoalMode::Frontier);
   EXPECT_DOUBLE_EQ(c.td3.collision.robot_radius, 0.25);
+  const std::string shield = write_temp("td3_shield.yaml",
+                                        "td3_controller:\n  dynamic_shield: false\n  shield_horizon_s: 1.5\n"
+                                        "  shield_margin: 0.1\n  shield_reverse_steps: 2\n"
+                                        "  tracker_max_blob_width: 0.6\n  tracker_min_speed: 0.1\n");
+  const ExplorationConfig s = load_exploration_config(shield);
+  EXPECT_FALSE(s.td3.dynamic_shield.enabled);
+  EXPECT_DOUBLE_EQ(s.td3.dynamic_shield.horizon_s, 1.5);
+  EXPECT_DOUBLE_EQ(s.td3.dynamic_shield.margin, 0.1);
+  EXPECT_EQ(s.td3.dynamic_shield.reverse_steps, 2);
+  EXPECT_DOUBLE_EQ(s.td3.dynamic_shield.tracker.max_blob_width, 0.6);
+  EXPECT_DOUBLE_EQ(s.td3.dynamic_shield.tracker.min_speed, 0.1);
+  const std::string no_horizon = write_temp("td3_shield_bad.yaml", "td3_controller:\n  shield_horizon_s: 0\n");
+  try {
+    load_exploration_config(no_horizon);
+    FAIL() << "a zero shield horizon must be refused";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("dynamic_shield.horizon_s"), std::string::npos) << e.what();
+  }
   const std::string bad = write_temp("td3_bad.yaml", "td3_controller:\n  goal_mode: sideways\n");
   try {
     load_exploration_config(bad);

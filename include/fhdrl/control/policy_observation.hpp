@@ -120,6 +120,8 @@ class PolicyObservation {
 
   /// Policy action (two values in [-1, 1], clipped) -> robot-frame command, m/s and rad/s.
   Twist action_to_command(const float* action) const;
+  /// The inverse: the action (2 values in [-1, 1]) that gives `command`, clamped to the limits.
+  void command_to_action(const Twist& command, float* action) const;
 
   /// Smallest finite range of the scan, metres (+inf when no beam hit).
   static double min_range(const LaserScan& scan);

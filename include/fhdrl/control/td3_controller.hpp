@@ -4,6 +4,7 @@
 /// scan period and holding its command in between, behind a costmap safety filter.
 #include <fhdrl/control/collision_checker.hpp>
 #include <fhdrl/control/controller.hpp>
+#include <fhdrl/control/dynamic_shield.hpp>
 #include <fhdrl/control/policy_observation.hpp>
 #include <fhdrl/nn/mlp.hpp>
 
@@ -47,6 +48,10 @@ struct Td3ControllerConfig {
   /// benchmark: 0.21 -> up to 2 contacts per trial (wall ends), 0.23 -> two trials stalled before
   /// narrow passages (80 and 96 % explored), 0.22 -> all >= 99 % and 0.1 contacts per trial.
   CollisionCheckConfig collision{0.22, false};
+  /// Moving obstacles tracked from the lidar: a command that would meet one within the horizon is
+  /// replaced by the grid command whose first predicted contact comes latest (DynamicShield). It
+  /// acts before the costmap safety filter and never where no moving obstacle is predicted.
+  DynamicShieldConfig dynamic_shield;
 
   /// Throws ParameterError naming the field and the bad value.
   void validate() const;
@@ -87,23 +92,29 @@ class Td3Controller : public Controller {
   std::int64_t interventions() const { return interventions_; }
   /// Actions that rotated in place instead of querying the policy since reset().
   std::int64_t rotations() const { return rotations_; }
+  /// Actions the dynamic-obstacle shield replaced since reset().
+  std::int64_t shield_interventions() const { return shield_interventions_; }
+  const DynamicShield& dynamic_shield() const { return shield_; }
 
  private:
   Td3ControllerConfig config_;
   Mlp actor_;
   PolicyObservation observation_;
   CollisionChecker checker_;
+  DynamicShield shield_;
   Path path_;
   std::size_t segment_ = 0;
   std::vector<float> obs_;
   float action_[2] = {0.0f, 0.0f};
   std::int64_t last_bucket_ = -1;
   Twist policy_command_;
+  Twist action_command_;  // the command of this action period: the policy's, or the shield's
   Twist sent_command_;
   Vec2 last_goal_{0.0, 0.0};
   std::int64_t actions_ = 0;
   std::int64_t interventions_ = 0;
   std::int64_t rotations_ = 0;
+  std::int64_t shield_interventions_ = 0;
 };
 
 }  // namespace fhdrl

@@ -1,5 +1,6 @@
 #pragma once
 /// TD3 training and evaluation of the navigation policy on NavEnv, as `fhdrl_train` runs them.
+#include <fhdrl/control/dynamic_shield.hpp>
 #include <fhdrl/exploration/nav_env.hpp>
 #include <fhdrl/nn/exploration_noise.hpp>
 #include <fhdrl/nn/td3.hpp>
@@ -52,11 +53,15 @@ struct EvalResult {
   int timeouts = 0;
   double mean_time_s = 0.0;      ///< mean sim time of the successful episodes, seconds
   double mean_return = 0.0;
+  bool shielded = false;         ///< whether a DynamicShield filtered the actor's commands
+  std::int64_t actions = 0;      ///< actions taken over all episodes
+  std::int64_t shield_interventions = 0;  ///< actions the shield replaced
   double success_rate() const { return episodes ? static_cast<double>(goals) / episodes : 0.0; }
   double collision_rate() const { return episodes ? static_cast<double>(collisions) / episodes : 0.0; }
   double timeout_rate() const { return episodes ? static_cast<double>(timeouts) / episodes : 0.0; }
   /// One JSON object on one line: episodes, success_rate, collision_rate, timeout_rate, mean_time_s,
-  /// the counts, and 95 % Wilson intervals success_ci95 / collision_ci95 ([lo, hi]).
+  /// the counts, 95 % Wilson intervals success_ci95 / collision_ci95 ([lo, hi]), "shield" (bool)
+  /// and, when shielded, shield_intervention_rate (replaced actions / actions).
   std::string to_json() const;
 };
 
@@ -65,8 +70,9 @@ struct EvalResult {
 std::pair<double, double> wilson_interval(int successes, int trials, double z = 1.96);
 
 /// Runs the deterministic actor (obs -> 2 actions in [-1, 1]) for `episodes` episodes seeded by
-/// evaluation_episode_seed(seed, i).
-EvalResult evaluate_actor(Mlp& actor, NavEnv& env, int episodes, std::uint64_t seed);
+/// evaluation_episode_seed(seed, i). With a shield, every action passes through it as in the TD3
+/// controller (the shield observes each scan at the robot's pose and may replace the command).
+EvalResult evaluate_actor(Mlp& actor, NavEnv& env, int episodes, std::uint64_t seed, DynamicShield* shield = nullptr);
 
 /// Where a training run writes and what it records.
 struct TrainingOutputs {

@@ -1,0 +1,56 @@
+// evaluate_actor with the dynamic-obstacle shield: a robot that would stand still is hit less
+// often when the shield may move it, and without moving obstacles the shield never acts.
+#include <fhdrl/control/dynamic_shield.hpp>
+#include <fhdrl/exploration/nav_env.hpp>
+#include <fhdrl/exploration/td3_training.hpp>
+#include <fhdrl/nn/mlp.hpp>
+
+#include <gtest/gtest.h>
+
+namespace fhdrl {
+namespace {
+
+// The stand-still policy of `fhdrl_train --eval-baseline stop`: zero weights, a0 = tanh(-20) = -1.
+Mlp stop_policy(int obs_dim) {
+  Mlp stop({obs_dim, 2}, {Activation::tanh()});
+  stop.layer(0).bias(0) = -20.0f;
+  return stop;
+}
+
+DynamicShield make_shield(const NavEnvConfig& c) {
+  return DynamicShield(DynamicShieldConfig{}, {c.observation.max_v, c.observation.max_reverse_v, c.observation.max_omega});
+}
+
+TEST(ShieldedEvaluation, DodgesObstaclesThatWouldHitAStillRobot) {
+  NavEnvConfig config;
+  config.sim.obstacles.count = 6;
+  config.episode_time = 30.0;
+  NavEnv env(config);
+  Mlp stop = stop_policy(env.obs_dim());
+  const EvalResult bare = evaluate_actor(stop, env, 30, 11);
+  DynamicShield shield = make_shield(config);
+  const EvalResult shielded = evaluate_actor(stop, env, 30, 11, &shield);
+  ASSERT_GE(bare.collisions, 5) << "the baseline must be hit often enough for the comparison to mean something";
+  EXPECT_LT(shielded.collisions, bare.collisions);
+  EXPECT_GT(shielded.shield_interventions, 0);
+  EXPECT_TRUE(shielded.shielded);
+  EXPECT_FALSE(bare.shielded);
+  EXPECT_EQ(bare.shield_interventions, 0);
+  EXPECT_EQ(shielded.goals, 0) << "dodging is not driving to the goal";
+}
+
+TEST(ShieldedEvaluation, NeverActsWithoutMovingObstacles) {
+  NavEnvConfig config;
+  config.sim.obstacles.count = 0;
+  config.episode_time = 10.0;
+  NavEnv env(config);
+  Mlp stop = stop_policy(env.obs_dim());
+  DynamicShield shield = make_shield(config);
+  const EvalResult shielded = evaluate_actor(stop, env, 10, 5, &shield);
+  EXPECT_EQ(shielded.shield_interventions, 0) << "walls and boxes are not moving obstacles";
+  EXPECT_EQ(shielded.timeouts, 10);
+  EXPECT_EQ(shielded.actions, 10 * 50) << "10 s episodes of 0.2 s actions";
+}
+
+}  // namespace
+}  // namespace fhdrl
