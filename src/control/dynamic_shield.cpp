@@ -50,6 +50,7 @@ void DynamicShield::reset() {
 }
 
 void DynamicShield::observe(const LaserScan& scan, const Pose2& sensor_pose, double time) {
+  if (!config_.enabled) return;  // filter() passes every command through anyway
   tracker_.update(scan, sensor_pose, time);
   moving_.clear();
   for (const TrackedObstacle& t : tracker_.tracks())

@@ -103,6 +103,30 @@ TEST(PolicyObservation, ClosingRateIsTheApproachPerBuildInClosingScales) {
   EXPECT_FLOAT_EQ(obs[28 + 0], 0.0f);  // after a reset the jump is not a closing rate
 }
 
+TEST(PolicyObservation, CommandToActionInvertsActionToCommand) {
+  PolicyObservationConfig reversing;
+  reversing.max_reverse_v = 0.13;
+  for (const PolicyObservationConfig& c : {PolicyObservationConfig{}, reversing}) {
+    const PolicyObservation builder(c);
+    for (const float a0 : {-1.0f, -0.5f, 0.0f, 0.3f, 1.0f})
+      for (const float a1 : {-1.0f, 0.25f, 1.0f}) {
+        const float action[2] = {a0, a1};
+        float back[2];
+        builder.command_to_action(builder.action_to_command(action), back);
+        EXPECT_NEAR(back[0], a0, 1e-6) << a0 << " " << c.max_reverse_v;
+        EXPECT_NEAR(back[1], a1, 1e-6);
+      }
+    // Beyond the limits it clamps: 1 m/s forward is a0 = 1; reversing where the policy cannot is a0 = -1 (stop).
+    float a[2];
+    builder.command_to_action(Twist{1.0, -9.0}, a);
+    EXPECT_FLOAT_EQ(a[0], 1.0f);
+    EXPECT_FLOAT_EQ(a[1], -1.0f);
+  }
+  float a[2];
+  PolicyObservation().command_to_action(Twist{-0.2, 0.0}, a);
+  EXPECT_FLOAT_EQ(a[0], -1.0f);  // (a0 + 1) / 2 * 0.26 = 0: the forward-only policy's stop
+}
+
 TEST(PolicyObservation, ReverseActionScaling) {
   PolicyObservationConfig c;
   c.max_reverse_v = 0.1;
@@ -306,6 +330,39 @@ TEST_F(ControllerFixture, ActsOncePerScanPeriodAndHoldsTheCommand) {
   in.time = 0.2;
   EXPECT_LT(ctrl.compute(in).command.omega, -0.5);
   EXPECT_EQ(ctrl.actions(), 2);
+}
+
+// A 0.3 m obstacle 1.2 m ahead closes in head-on at 0.25 m/s while the policy drives at it:
+// with the shield on, the command sent differs from the policy's once the track is trusted; with
+// it off, the policy's command goes out unchanged.
+TEST_F(ControllerFixture, DynamicShieldReplacesACommandHeadedForAMovingObstacle) {
+  for (const bool shielded : {true, false}) {
+    Td3ControllerConfig c;
+    c.rotate_to_heading_angle = 0.0;
+    c.dynamic_shield.enabled = shielded;
+    Td3Controller ctrl = make(c);
+    ctrl.set_path({Vec2(0, 0), Vec2(5, 0)});  // straight ahead along +x
+    ControlInput in;
+    in.scan = &scan;
+    bool replaced = false;
+    for (int k = 0; k < 10; ++k) {
+      in.time = 0.2 * k;
+      const double centre = 1.2 - 0.25 * in.time;  // obstacle centre on the x axis, robot at the origin
+      // A beam at angle a meets the circle (radius 0.15, centre c on the x axis) at c cos a - sqrt(0.15^2 - (c sin a)^2).
+      scan = empty_scan();
+      for (int b = -8; b <= 8; ++b) {
+        const double a = b * M_PI / 180.0, lateral = centre * std::sin(a);
+        if (std::abs(lateral) < 0.15)
+          scan.ranges[static_cast<std::size_t>((b + 360) % 360)] =
+              static_cast<float>(centre * std::cos(a) - std::sqrt(0.15 * 0.15 - lateral * lateral));
+      }
+      const ControlOutput out = ctrl.compute(in);
+      replaced = replaced || std::abs(out.command.v - ctrl.policy_command().v) > 1e-9 ||
+                 std::abs(out.command.omega - ctrl.policy_command().omega) > 1e-9;
+    }
+    EXPECT_EQ(replaced, shielded);
+    EXPECT_EQ(ctrl.shield_interventions() > 0, shielded);
+  }
 }
 
 TEST_F(ControllerFixture, RotatesInPlaceTowardsAGoalFarOffHeading) {

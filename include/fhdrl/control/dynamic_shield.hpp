@@ -43,7 +43,8 @@ class DynamicShield {
   /// Throws ParameterError for an invalid config.
   DynamicShield(const DynamicShieldConfig& config, const CommandLimits& limits);
 
-  /// Feeds one scan (robot frame beams, lidar at `sensor_pose`, map frame) to the tracker.
+  /// Feeds one scan (robot frame beams, lidar at `sensor_pose`, map frame) to the tracker (not
+  /// when disabled).
   void observe(const LaserScan& scan, const Pose2& sensor_pose, double time);
   /// The command to send instead of `policy` (robot frame) from `pose` (map frame), given the
   /// scan last observed. Returns `policy` unchanged when the shield is disabled or sees no threat.

@@ -1,7 +1,8 @@
 #pragma once
 /// The TD3 policy as a local controller: the trained actor drives towards a look-ahead point of the
 /// global path (or the path's end, the frontier goal itself as in the paper), acting once per lidar
-/// scan period and holding its command in between, behind a costmap safety filter.
+/// scan period and holding its command in between, behind a lidar dynamic-obstacle shield and a
+/// costmap safety filter.
 #include <fhdrl/control/collision_checker.hpp>
 #include <fhdrl/control/controller.hpp>
 #include <fhdrl/control/dynamic_shield.hpp>
