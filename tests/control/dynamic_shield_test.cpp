@@ -1,6 +1,8 @@
 #include <fhdrl/control/dynamic_shield.hpp>
 #include <fhdrl/core/error.hpp>
 
+#include "control/synthetic_scan.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -16,56 +18,10 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// A synthetic world in the map frame: circles and line segments a 360-beam lidar can hit.
-struct Circle {
-  Vec2 centre;
-  double radius;
-};
-struct Segment {
-  Vec2 a, b;
-};
-struct World {
-  std::vector<Circle> circles;
-  std::vector<Segment> segments;
-};
-
-// Ray-casts 360 beams (angle_min 0, increment 2 pi / 360, range 0.12 .. 3.5) from `sensor`;
-// +inf where nothing is hit within range_max.
-LaserScan cast(const World& world, const Pose2& sensor) {
-  LaserScan scan;
-  scan.angle_min = 0.0;
-  scan.angle_increment = 2.0 * M_PI / 360.0;
-  scan.range_min = 0.12;
-  scan.range_max = 3.5;
-  scan.ranges.assign(360, LaserScan::kNoHit);
-  const Vec2 o = sensor.position();
-  const auto cross = [](const Vec2& p, const Vec2& q) { return p.x() * q.y() - p.y() * q.x(); };
-  for (std::size_t i = 0; i < 360; ++i) {
-    const double a = sensor.yaw + scan.angle(i);
-    const Vec2 d(std::cos(a), std::sin(a));
-    double nearest = kInf;
-    for (const Circle& c : world.circles) {
-      // |o + t d - c|^2 = r^2  ->  t = -b - sqrt(b^2 - (|o - c|^2 - r^2)), b = d . (o - c)
-      const Vec2 oc = o - c.centre;
-      const double b = d.dot(oc);
-      const double disc = b * b - (oc.squaredNorm() - c.radius * c.radius);
-      if (disc < 0.0) continue;
-      const double t = -b - std::sqrt(disc);
-      if (t > 0.0) nearest = std::min(nearest, t);
-    }
-    for (const Segment& s : world.segments) {
-      // o + t d = a + u (b - a), u in [0, 1]
-      const Vec2 e = s.b - s.a;
-      const double den = cross(d, e);
-      if (std::abs(den) < 1e-12) continue;
-      const Vec2 ao = s.a - o;
-      const double t = cross(ao, e) / den, u = cross(ao, d) / den;
-      if (t > 0.0 && u >= 0.0 && u <= 1.0) nearest = std::min(nearest, t);
-    }
-    if (nearest <= scan.range_max) scan.ranges[i] = static_cast<float>(nearest);
-  }
-  return scan;
-}
+using test::Circle;
+using test::Segment;
+using test::World;
+using test::cast;
 
 bool same_bits(const Twist& a, const Twist& b) {
   return std::memcmp(&a.v, &b.v, sizeof(double)) == 0 && std::memcmp(&a.omega, &b.omega, sizeof(double)) == 0;
