@@ -3,12 +3,13 @@
 #   - fhdrl_train --eval, 200 episodes with 6 dynamic obstacles (the acceptance stream, seed 1),
 #     the same on a second stream (seed 7) and without dynamic obstacles;
 #   - fhdrl_explore --controller td3 and the classical controller, scenarios I-III, seeds 1-3;
-#   - the same on scenarios I-II among 6 moving obstacles, TD3 also with its dynamic shield off;
+#   - scenarios I-II among 6 moving obstacles, seeds 1-10: TD3, TD3 with its dynamic shield off, and
+#     the classical controller (collisions per 100 simulated seconds, exploration);
 # and writes them to OUT (default out/td3_acceptance/) as JSON files plus a markdown table.
 #
 #   WEIGHTS=weights/td3_actor.safetensors BUILD_DIR=build OUT=out/td3_acceptance bash scripts/td3_acceptance.sh
 #
-# Needs a Release build (scripts/main.sh or scripts/test.sh makes one). About 3 minutes on 2 cores.
+# Needs a Release build (scripts/main.sh or scripts/test.sh makes one). About 4 minutes on 2 cores.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD_DIR=${BUILD_DIR:-build}
@@ -47,7 +48,7 @@ printf 'td3_controller:\n  dynamic_shield: false\n' > "$OUT/no_shield.yaml"
 [ -n "$EXPLORE_CONFIG" ] && { echo "td3_acceptance: EXPLORE_CONFIG is not combined with the shield-off runs" >&2; }
 for run in td3 td3_noshield classical; do
   for map in 1 2; do
-    for seed in 1 2 3; do
+    for seed in $(seq 1 10); do
       dir="$OUT/explore_dynamic/${run}_s${map}_seed${seed}"
       args=(--controller "${run%_noshield}")
       [ "$run" != classical ] && args+=(--weights "$WEIGHTS")
@@ -70,19 +71,23 @@ for controller in ("td3", "classical"):
             j = json.loads((out / "explore" / f"{controller}_s{m}_seed{s}" / "summary.json").read_text())
             rows.append(f"| {controller} | scenario{m} | {s} | {str(j['completed']).lower()} | "
                         f"{j['exploration_rate']:.2f} | {j['collisions']} | {j['time_s']:.1f} | {j['distance_m']:.2f} |")
-dyn = ["| controller | map | seed | completed | explored % | collisions (dynamic) | time s |", "|---|---|---|---|---|---|---|"]
+dyn = ["| controller | map | collisions (with moving obstacles) | simulated s | collisions / 100 s | mean explored % | runs >= 97 % |",
+       "|---|---|---|---|---|---|---|"]
 for run in ("td3", "td3_noshield", "classical"):
     for m in (1, 2):
-        for s in (1, 2, 3):
-            j = json.loads((out / "explore_dynamic" / f"{run}_s{m}_seed{s}" / "summary.json").read_text())
-            d = sum(1 for e in j.get("collision_events", []) if e.get("with") == "dynamic")
-            dyn.append(f"| {run} | scenario{m} | {s} | {str(j['completed']).lower()} | {j['exploration_rate']:.2f} | "
-                       f"{j['collisions']} ({d}) | {j['time_s']:.1f} |")
+        runs = [json.loads((out / "explore_dynamic" / f"{run}_s{m}_seed{s}" / "summary.json").read_text())
+                for s in range(1, 11)]
+        c = sum(j["collisions"] for j in runs)
+        d = sum(1 for j in runs for e in j.get("collision_events", []) if e.get("with") == "dynamic")
+        t = sum(j["time_s"] for j in runs)
+        rates = [j["exploration_rate"] for j in runs]
+        dyn.append(f"| {run} | scenario{m} | {c} ({d}) | {t:.0f} | {100 * c / t:.2f} | "
+                   f"{sum(rates) / len(rates):.1f} | {sum(r >= 97 for r in rates)}/10 |")
 lines = ["## fhdrl_train --eval", ""]
 for name in ("eval", "eval_seed7", "eval_static"):
     lines += [f"{name}: `{(out / (name + '.json')).read_text().strip()}`", ""]
 lines += ["## fhdrl_explore, scenarios I-III, seeds 1-3", ""] + rows
-lines += ["", "## fhdrl_explore among 6 moving obstacles (--dynamic-obstacles 6), scenarios I-II, seeds 1-3", ""] + dyn
+lines += ["", "## fhdrl_explore among 6 moving obstacles (--dynamic-obstacles 6), scenarios I-II, seeds 1-10", ""] + dyn
 (out / "table.md").write_text("\n".join(lines) + "\n")
 print("\n".join(lines))
 EOF
