@@ -36,10 +36,11 @@ constexpr double kNever = std::numeric_limits<double>::infinity();
 
 DynamicShield::DynamicShield(const DynamicShieldConfig& config, const CommandLimits& limits)
     : config_(validated(config)), limits_(limits), tracker_(config_.tracker) {
-  require(std::isfinite(limits.max_v) && limits.max_v > 0.0, "max_v", "> 0 m/s", limits.max_v);
-  require(std::isfinite(limits.max_reverse_v) && limits.max_reverse_v >= 0.0, "max_reverse_v", ">= 0 m/s",
-          limits.max_reverse_v);
-  require(std::isfinite(limits.max_omega) && limits.max_omega > 0.0, "max_omega", "> 0 rad/s", limits.max_omega);
+  require(std::isfinite(limits.max_v) && limits.max_v > 0.0, "command_limits.max_v", "> 0 m/s", limits.max_v);
+  require(std::isfinite(limits.max_reverse_v) && limits.max_reverse_v >= 0.0, "command_limits.max_reverse_v",
+          ">= 0 m/s", limits.max_reverse_v);
+  require(std::isfinite(limits.max_omega) && limits.max_omega > 0.0, "command_limits.max_omega", "> 0 rad/s",
+          limits.max_omega);
 }
 
 void DynamicShield::reset() {

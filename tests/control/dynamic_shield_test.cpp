@@ -304,9 +304,9 @@ TEST(DynamicShield, ConfigValidationNamesTheField) {
   expect_rejected([](auto& c, auto&) { c.omega_steps = 0; }, "dynamic_shield.omega_steps");
   expect_rejected([](auto& c, auto&) { c.robot_radius = -0.1; }, "dynamic_shield.robot_radius");
   expect_rejected([](auto& c, auto&) { c.tracker.min_age = 1; }, "tracker.min_age");  // the nested config
-  expect_rejected([](auto&, auto& l) { l.max_v = 0.0; }, "max_v");
-  expect_rejected([](auto&, auto& l) { l.max_omega = -1.0; }, "max_omega");
-  expect_rejected([](auto&, auto& l) { l.max_reverse_v = -0.1; }, "max_reverse_v");
+  expect_rejected([](auto&, auto& l) { l.max_v = 0.0; }, "command_limits.max_v");
+  expect_rejected([](auto&, auto& l) { l.max_omega = -1.0; }, "command_limits.max_omega");
+  expect_rejected([](auto&, auto& l) { l.max_reverse_v = -0.1; }, "command_limits.max_reverse_v");
   // time_step == horizon_s is allowed.
   DynamicShieldConfig edge;
   edge.time_step = edge.horizon_s;
