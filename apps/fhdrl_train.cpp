@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
       "      of the actor as fhdrl_explore's TD3 controller runs it: behind the lidar dynamic-obstacle\n"
       "      shield (td3_controller defaults); \"actor_only\" holds the same episodes without it\n"
       "  fhdrl_train --eval W --no-shield      the bare actor only\n"
+      "  fhdrl_train --eval W --lidar-noise 0.01 --lidar-dropout 0.05   the same with a noisier lidar\n"
       "  fhdrl_train --eval-baseline stop --dynamic-obstacles 6     how often a robot that stays put is hit\n"
       "Bad input (missing or corrupt files, out-of-range options) exits non-zero with a message naming it.");
   std::string config_path, out_path, resume_dir, eval_path;
@@ -34,6 +35,7 @@ int main(int argc, char** argv) {
   int dynamic_obstacles = -1;
   std::string baseline;
   bool no_shield = false;
+  double lidar_noise = -1.0, lidar_dropout = -1.0;
   app.add_option("--config", config_path, "training YAML (configs/td3.yaml)")->check(CLI::ExistingFile);
   app.add_option("--steps", steps, "environment steps (overrides training.total_steps)");
   auto* seed_opt = app.add_option("--seed", seed, "seed of the run, or of the evaluation episodes");
@@ -48,6 +50,10 @@ int main(int argc, char** argv) {
   app.add_flag("--no-shield", no_shield, "evaluate the bare actor, without the dynamic-obstacle shield");
   app.add_option("--dynamic-obstacles", dynamic_obstacles, "dynamic obstacle count (overrides the config)")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--lidar-noise", lidar_noise, "metres of Gaussian noise on every lidar return (overrides sim.lidar)")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--lidar-dropout", lidar_dropout, "probability that a lidar beam reads no return (overrides sim.lidar)")
+      ->check(CLI::Range(0.0, 1.0));
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -55,6 +61,8 @@ int main(int argc, char** argv) {
     if (!config_path.empty()) config = fhdrl::load_td3_training_config(config_path);
     if (steps > 0) config.total_steps = steps;
     if (dynamic_obstacles >= 0) config.env.sim.obstacles.count = dynamic_obstacles;
+    if (lidar_noise >= 0.0) config.env.sim.lidar.noise_stddev = lidar_noise;
+    if (lidar_dropout >= 0.0) config.env.sim.lidar.dropout = lidar_dropout;
 
     if (!baseline.empty()) {
       if (!eval_path.empty()) throw fhdrl::ParameterError("--eval-baseline", "evaluates instead of --eval; give one");

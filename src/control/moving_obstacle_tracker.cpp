@@ -96,9 +96,15 @@ bool MovingObstacleTracker::seen_free(const Vec2& point) const {
       if (!full_turn) continue;  // outside that scan's field of view
       i %= n;
     }
-    const float r = p.ranges[static_cast<std::size_t>(i)];
-    // No return within range_max means the beam passed through the point too.
-    if (!LaserScan::is_hit(r) || r > distance + config_.free_margin) return true;
+    // The beam through the point and both its neighbours must have gone beyond it (no return within
+    // range_max counts): one beam alone may be a dropout, or graze the edge of what is there.
+    const auto beyond = [&](long j) {
+      const float r = p.ranges[static_cast<std::size_t>((j + n) % n)];
+      return !LaserScan::is_hit(r) || r > distance + config_.free_margin;
+    };
+    const bool left = (i == 0 && !full_turn) || beyond(i - 1);  // a partial scan's edge has no neighbour
+    const bool right = (i + 1 == n && !full_turn) || beyond(i + 1);
+    if (beyond(i) && left && right) return true;
   }
   return false;
 }
@@ -129,6 +135,15 @@ void MovingObstacleTracker::find_blobs(const LaserScan& scan, const Pose2& senso
   }
   if (n < 2) return;
   const auto prev = [n](std::size_t i) { return (i + n - 1) % n; };
+  // A single missing return between two close ones is a dropout inside one object: fill it in
+  // halfway, so that it neither splits the object nor ends a segment early.
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t before = prev(i), after = (i + 1) % n;
+    if (hit_[i] || !hit_[before] || !hit_[after] || !LaserScan::is_hit(scan.ranges[after])) continue;
+    if ((points_[after] - points_[before]).norm() > 2.0 * config_.segment_gap) continue;
+    hit_[i] = 1;
+    points_[i] = (points_[before] + points_[after]) / 2.0;
+  }
   const auto linked = [&](std::size_t i) {  // beam i continues the segment of beam i - 1
     const std::size_t j = prev(i);
     return hit_[i] && hit_[j] && (points_[i] - points_[j]).norm() <= config_.segment_gap;

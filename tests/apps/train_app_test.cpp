@@ -87,6 +87,9 @@ TEST(TrainApp, CorruptWeightsAndBadOptionsFailNamingTheProblem) {
   EXPECT_NE(r.out.find("corrupt.safetensors"), std::string::npos) << r.out;
   r = run("--eval-baseline sideways");
   EXPECT_NE(r.rc, 0);
+  r = run("--eval " + shipped_weights() + " --lidar-noise 2");
+  EXPECT_NE(r.rc, 0);
+  EXPECT_NE(r.out.find("--lidar-noise"), std::string::npos) << r.out;
   r = run("--steps 10");
   EXPECT_NE(r.rc, 0);
   EXPECT_NE(r.out.find("--out"), std::string::npos) << r.out;

@@ -146,6 +146,53 @@ TEST(MovingObstacleTracker, StandingCylinderIsTrackedButNotMoving) {
   EXPECT_GT(tracked_scans, 30);  // it was a track for most of the drive
 }
 
+// Lidar dropouts: one missing return inside the cylinder (its middle beam reads no return in
+// every scan) neither splits it into two blobs nor stops it being tracked as moving.
+TEST(MovingObstacleTracker, ADroppedBeamInsideABlobDoesNotSplitIt) {
+  MovingObstacleTracker tracker;
+  const Pose2 robot{0.0, 0.0, 0.0};
+  for (int k = 0; k <= 10; ++k) {
+    const double t = 0.2 * k;
+    std::vector<int> hit_by;
+    LaserScan scan = cast(crossing_world(t), robot, &hit_by);
+    std::vector<std::size_t> on_cylinder;
+    for (std::size_t i = 0; i < 360; ++i)
+      if (hit_by[i] == 0) on_cylinder.push_back(i);
+    ASSERT_GE(on_cylinder.size(), 5u);
+    scan.ranges[on_cylinder[on_cylinder.size() / 2]] = LaserScan::kNoHit;
+    tracker.update(scan, robot, t);
+  }
+  ASSERT_EQ(count_moving(tracker), 1);
+  for (const TrackedObstacle& t : tracker.tracks())
+    if (tracker.is_moving(t)) {
+      EXPECT_NEAR(t.velocity.y(), 0.2, 0.03);
+      EXPECT_LT((t.position - crossing_centre(2.0)).norm(), 0.06);
+    }
+  // Two halves of a 0.3 m cylinder are each narrower than a blob may be; had they been split, the
+  // tracker would hold two tracks near the cylinder.
+  int near_cylinder = 0;
+  for (const TrackedObstacle& t : tracker.tracks()) near_cylinder += (t.position - crossing_centre(2.0)).norm() < 0.3;
+  EXPECT_EQ(near_cylinder, 1);
+}
+
+// Free-space evidence needs the beam through a point and both its neighbours to pass it: a
+// standing pillar whose centre beam dropped out in one earlier scan was not seen through.
+TEST(MovingObstacleTracker, ASingleDroppedBeamIsNoFreeSpaceEvidence) {
+  MovingObstacleTracker tracker;
+  const Pose2 robot{0.0, 0.0, 0.0};
+  World world;
+  world.circles.push_back({Vec2(2.0, 0.0), kRadius});  // straight ahead: beam 0 through its centre
+  for (int k = 0; k <= 10; ++k) {
+    LaserScan scan = cast(world, robot);
+    ASSERT_TRUE(LaserScan::is_hit(scan.ranges[0]));
+    if (k == 1) scan.ranges[0] = LaserScan::kNoHit;  // a dropout exactly towards the centre
+    tracker.update(scan, robot, 0.2 * k);
+  }
+  ASSERT_EQ(tracker.tracks().size(), 1u);
+  EXPECT_FALSE(tracker.tracks()[0].seen_through);
+  EXPECT_FALSE(tracker.is_moving(tracker.tracks()[0]));
+}
+
 TEST(MovingObstacleTracker, OnlySegmentsNarrowerThanMaxBlobWidthBecomeTracks) {
   const Pose2 robot{0.0, 0.0, 0.0};
   const auto tracks_of = [&](const World& world) {
