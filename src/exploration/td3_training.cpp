@@ -16,6 +16,7 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <ostream>
 #include <sstream>
 
@@ -129,6 +130,7 @@ Td3TrainingConfig load_td3_training_config(const std::string& yaml_path, Td3Trai
         {"eval_every", set(c.eval_every)},
         {"eval_episodes", set(c.eval_episodes)},
         {"eval_dynamic_obstacles", set(c.eval_dynamic_obstacles)},
+        {"shield", set(c.shield)},
         {"checkpoint_every", set(c.checkpoint_every)},
         {"log_every", set(c.log_every)},
         {"seed", set(c.seed)}}},
@@ -249,6 +251,7 @@ std::map<std::string, std::string> training_metadata(const Td3TrainingConfig& c,
   m["fhdrl.train.command"] = command_line;
   m["fhdrl.train.seed"] = std::to_string(c.seed);
   m["fhdrl.train.steps"] = std::to_string(steps);
+  if (c.shield) m["fhdrl.train.shield"] = "dynamic obstacle shield (defaults) on every executed action";
   return m;
 }
 
@@ -323,12 +326,19 @@ EvalResult train_td3(Td3TrainingConfig config, const TrainingOutputs& outputs, s
   // seed itself, so the figures reported for a shipped checkpoint never come from the episodes
   // that chose it.
   const std::uint64_t eval_seed = selection_evaluation_seed(config.seed);
+  const PolicyObservationConfig& o = config.env.observation;
+  const CommandLimits limits{o.max_v, o.max_reverse_v, o.max_omega};
+  std::unique_ptr<DynamicShield> shield, eval_shield;
+  if (config.shield) {
+    shield = std::make_unique<DynamicShield>(DynamicShieldConfig{}, limits);
+    eval_shield = std::make_unique<DynamicShield>(DynamicShieldConfig{}, limits);
+  }
 
   auto save_actor = [&](const std::string& path) {
     save_mlp(td3.actor(), path, training_metadata(config, outputs.command_line, step));
   };
   auto evaluate = [&]() {
-    EvalResult r = evaluate_actor(td3.actor(), eval_env, config.eval_episodes, eval_seed);
+    EvalResult r = evaluate_actor(td3.actor(), eval_env, config.eval_episodes, eval_seed, eval_shield.get());
     eval_csv << csv_row({std::to_string(step), std::to_string(r.episodes), fmt(r.success_rate()),
                          fmt(r.collision_rate()), fmt(r.timeout_rate()), fmt(r.mean_time_s), fmt(r.mean_return)});
     eval_csv.flush();
@@ -372,6 +382,7 @@ EvalResult train_td3(Td3TrainingConfig config, const TrainingOutputs& outputs, s
     }
     const float* o = env.reset(training_episode_seed(config.seed, static_cast<std::uint64_t>(episode)));
     std::copy(o, o + obs_dim, obs.begin());
+    if (shield) shield->reset();
   };
   start_episode();
   double ret = 0.0;
@@ -382,6 +393,12 @@ EvalResult train_td3(Td3TrainingConfig config, const TrainingOutputs& outputs, s
     } else {
       td3.act(obs.data(), action);
       config.noise.apply(action, 2, step, rng);
+    }
+    if (shield) {
+      const Simulation& sim = env.simulation();
+      shield->observe(sim.last_scan(), sim.sensor_pose(), sim.time());
+      const Twist command = shield->filter(env.observation().action_to_command(action), sim.pose());
+      if (shield->intervened()) env.observation().command_to_action(command, action);
     }
     const NavStep s = env.step(action);
     td3.add_transition(obs.data(), action, static_cast<float>(s.reward), s.obs, s.terminal);

@@ -5,7 +5,14 @@
 #include <fhdrl/exploration/td3_training.hpp>
 #include <fhdrl/nn/mlp.hpp>
 
+#include <fhdrl/nn/mlp_io.hpp>
+
 #include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
 
 namespace fhdrl {
 namespace {
@@ -50,6 +57,39 @@ TEST(ShieldedEvaluation, NeverActsWithoutMovingObstacles) {
   EXPECT_EQ(shielded.shield_interventions, 0) << "walls and boxes are not moving obstacles";
   EXPECT_EQ(shielded.timeouts, 10);
   EXPECT_EQ(shielded.actions, 10 * 50) << "10 s episodes of 0.2 s actions";
+}
+
+// A tiny shielded training run: it records the shield in the weights' metadata, and the same
+// seed gives the same episodes bit for bit (the shield draws nothing random).
+TEST(ShieldedTraining, RecordsTheShieldAndIsDeterministic) {
+  const auto run = [](const std::string& name) {
+    Td3TrainingConfig c;
+    c.env.sim.obstacles.count = 6;
+    c.td3.actor_hidden = {16};
+    c.td3.critic_hidden = {16};
+    c.td3.batch_size = 16;
+    c.td3.buffer_capacity = 1000;
+    c.total_steps = 300;
+    c.start_steps = 100;
+    c.eval_every = 0;
+    c.eval_episodes = 2;
+    c.checkpoint_every = 0;
+    c.log_every = 100;
+    c.shield = true;
+    const std::string out = ::testing::TempDir() + "/" + name + "/actor.safetensors";
+    std::ostringstream log;
+    train_td3(c, {out, "", "test"}, log);
+    std::ifstream episodes(::testing::TempDir() + "/" + name + "/actor_episodes.csv");
+    std::stringstream text;
+    text << episodes.rdbuf();
+    return std::make_pair(out, text.str());
+  };
+  const auto [out_a, episodes_a] = run("shielded_a");
+  const auto [out_b, episodes_b] = run("shielded_b");
+  EXPECT_FALSE(episodes_a.empty());
+  EXPECT_EQ(episodes_a, episodes_b);
+  const LoadedMlp loaded = load_mlp_with_metadata(out_a);
+  EXPECT_EQ(loaded.metadata.count("fhdrl.train.shield"), 1u);
 }
 
 }  // namespace

@@ -31,7 +31,8 @@ TEST(Td3TrainingConfig, KeysReachTheirFields) {
                                       "observation:\n  closing_rate: true\n  max_reverse_v: 0.1\n"
                                       "reward:\n  approach_cost: 0.25\n"
                                       "obstacles:\n  count: 9\n"
-                                      "training:\n  eval_dynamic_obstacles: 4\n  total_steps: 1234\n");
+                                      "training:\n  eval_dynamic_obstacles: 4\n  total_steps: 1234\n"
+                                      "  shield: true\n");
   const Td3TrainingConfig c = load_td3_training_config(path);
   EXPECT_TRUE(c.env.observation.closing_rate);
   EXPECT_DOUBLE_EQ(c.env.observation.max_reverse_v, 0.1);
@@ -39,6 +40,8 @@ TEST(Td3TrainingConfig, KeysReachTheirFields) {
   EXPECT_EQ(c.env.sim.obstacles.count, 9);
   EXPECT_EQ(c.eval_dynamic_obstacles, 4);
   EXPECT_EQ(c.total_steps, 1234);
+  EXPECT_TRUE(c.shield);
+  EXPECT_FALSE(Td3TrainingConfig{}.shield) << "training is unshielded unless asked";
 }
 
 TEST(Td3TrainingConfig, ErrorsNameTheFileAndTheKey) {

@@ -33,6 +33,11 @@ struct Td3TrainingConfig {
   /// than the evaluation to meet moving obstacles more often; checkpoints are then still picked on
   /// the evaluation's count.
   int eval_dynamic_obstacles = -1;
+  /// Shielded training: every action, random or the policy's, passes the dynamic-obstacle shield
+  /// (DynamicShieldConfig defaults, as the TD3 controller runs it) before the environment, and the
+  /// replay buffer stores the action that was executed; the in-training evaluations are shielded
+  /// too, so checkpoints are picked as they will be deployed.
+  bool shield = false;
   std::int64_t checkpoint_every = 25000;  ///< steps between checkpoints (0: none)
   std::int64_t log_every = 2000;          ///< steps between progress lines
   std::uint64_t seed = 1;
