@@ -90,8 +90,8 @@ int main(int argc, char** argv) {
         std::cout << bare.to_json() << std::endl;
         return 0;
       }
-      const fhdrl::PolicyObservationConfig& o = config.env.observation;
-      fhdrl::DynamicShield shield(fhdrl::Td3ControllerConfig{}.dynamic_shield, {o.max_v, o.max_reverse_v, o.max_omega});
+      fhdrl::DynamicShield shield(fhdrl::Td3ControllerConfig{}.dynamic_shield,
+                                  fhdrl::command_limits(config.env.observation));
       const fhdrl::EvalResult shielded = fhdrl::evaluate_actor(loaded.mlp, env, episodes, eval_seed, &shield);
       nlohmann::json j = nlohmann::json::parse(shielded.to_json());
       j["actor_only"] = nlohmann::json::parse(bare.to_json());

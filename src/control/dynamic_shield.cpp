@@ -34,6 +34,10 @@ constexpr double kNever = std::numeric_limits<double>::infinity();
 
 }  // namespace
 
+CommandLimits command_limits(const PolicyObservationConfig& observation) {
+  return {observation.max_v, observation.max_reverse_v, observation.max_omega};
+}
+
 DynamicShield::DynamicShield(const DynamicShieldConfig& config, const CommandLimits& limits)
     : config_(validated(config)), limits_(limits), tracker_(config_.tracker) {
   require(std::isfinite(limits.max_v) && limits.max_v > 0.0, "command_limits.max_v", "> 0 m/s", limits.max_v);
@@ -58,11 +62,11 @@ void DynamicShield::observe(const LaserScan& scan, const Pose2& sensor_pose, dou
     if (tracker_.is_moving(t)) moving_.push_back(t);
   static_points_.clear();
   const auto& moving_beams = tracker_.moving_beams();
+  const auto& points = tracker_.points();  // the tracker has put every return in the map frame
   for (std::size_t i = 0; i < scan.size(); ++i) {
     const float r = scan.ranges[i];
     if (!LaserScan::is_hit(r) || r < scan.range_min || r > config_.static_range || moving_beams[i]) continue;
-    const double a = sensor_pose.yaw + scan.angle(i);
-    static_points_.emplace_back(sensor_pose.x + r * std::cos(a), sensor_pose.y + r * std::sin(a));
+    static_points_.push_back(points[i]);
   }
 }
 

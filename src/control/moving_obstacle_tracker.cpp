@@ -208,15 +208,14 @@ void MovingObstacleTracker::update(const LaserScan& scan, const Pose2& sensor_po
     return a.distance != b.distance ? a.distance < b.distance : (a.track != b.track ? a.track < b.track : a.blob < b.blob);
   });
   blob_track_.assign(blobs_.size(), -1);
-  std::vector<std::uint8_t>& track_taken = track_taken_;
-  track_taken.assign(tracks_.size(), 0);
+  track_taken_.assign(tracks_.size(), 0);
   for (const Pair& p : pairs_) {
-    if (track_taken[static_cast<std::size_t>(p.track)] || blob_track_[static_cast<std::size_t>(p.blob)] >= 0) continue;
+    if (track_taken_[static_cast<std::size_t>(p.track)] || blob_track_[static_cast<std::size_t>(p.blob)] >= 0) continue;
     TrackedObstacle& t = tracks_[static_cast<std::size_t>(p.track)];
     const Blob& b = blobs_[static_cast<std::size_t>(p.blob)];
     const Vec2 measured = dt > 0.0 ? Vec2((b.centre - t.position) / dt) : Vec2(0.0, 0.0);
     if (measured.norm() > config_.max_speed) continue;
-    track_taken[static_cast<std::size_t>(p.track)] = 1;
+    track_taken_[static_cast<std::size_t>(p.track)] = 1;
     blob_track_[static_cast<std::size_t>(p.blob)] = p.track;
     record(t, b.centre, time, config_.velocity_window);
     t.radius = b.radius;
@@ -224,7 +223,7 @@ void MovingObstacleTracker::update(const LaserScan& scan, const Pose2& sensor_po
   }
   // Unmatched tracks coast on their prediction for a few scans; unmatched blobs start tracks.
   for (std::size_t t = 0; t < tracks_.size(); ++t)
-    if (!track_taken[t]) {
+    if (!track_taken_[t]) {
       tracks_[t].position += tracks_[t].velocity * dt;
       ++tracks_[t].missed;
     }

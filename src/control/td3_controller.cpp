@@ -50,8 +50,7 @@ Td3Controller::Td3Controller(Mlp actor, const std::map<std::string, std::string>
       actor_(std::move(actor)),
       observation_(config_.observation),
       checker_(config_.collision),
-      shield_(config_.dynamic_shield,
-              {config_.observation.max_v, config_.observation.max_reverse_v, config_.observation.max_omega}) {
+      shield_(config_.dynamic_shield, command_limits(config_.observation)) {
   observation_.check_metadata(metadata, source);
   if (actor_.input_size() != observation_.obs_dim() || actor_.output_size() != 2)
     throw FormatError(source, "actor has " + std::to_string(actor_.input_size()) + " inputs and " +

@@ -173,6 +173,21 @@ std::pair<double, double> wilson_interval(int successes, int trials, double z) {
   return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
 }
 
+namespace {
+
+// Passes `action` through the shield as the TD3 controller does: the shield sees the environment's
+// last scan from the robot's pose and may replace the command. Returns whether it did.
+bool shield_action(DynamicShield& shield, const NavEnv& env, float* action) {
+  const Simulation& sim = env.simulation();
+  shield.observe(sim.last_scan(), sim.sensor_pose(), sim.time());
+  const Twist command = shield.filter(env.observation().action_to_command(action), sim.pose());
+  if (!shield.intervened()) return false;
+  env.observation().command_to_action(command, action);
+  return true;
+}
+
+}  // namespace
+
 EvalResult evaluate_actor(Mlp& actor, NavEnv& env, int episodes, std::uint64_t seed, DynamicShield* shield) {
   require(actor.input_size() == env.obs_dim() && actor.output_size() == 2, "actor",
           "input size = observation size and 2 outputs", actor.input_size());
@@ -187,15 +202,7 @@ EvalResult evaluate_actor(Mlp& actor, NavEnv& env, int episodes, std::uint64_t s
     for (;;) {
       actor.forward(obs, action);
       ++r.actions;
-      if (shield) {
-        const Simulation& sim = env.simulation();
-        shield->observe(sim.last_scan(), sim.sensor_pose(), sim.time());
-        const Twist command = shield->filter(env.observation().action_to_command(action), sim.pose());
-        if (shield->intervened()) {
-          env.observation().command_to_action(command, action);
-          ++r.shield_interventions;
-        }
-      }
+      if (shield && shield_action(*shield, env, action)) ++r.shield_interventions;
       const NavStep s = env.step(action);
       ret += s.reward;
       obs = s.obs;
@@ -326,8 +333,7 @@ EvalResult train_td3(Td3TrainingConfig config, const TrainingOutputs& outputs, s
   // seed itself, so the figures reported for a shipped checkpoint never come from the episodes
   // that chose it.
   const std::uint64_t eval_seed = selection_evaluation_seed(config.seed);
-  const PolicyObservationConfig& o = config.env.observation;
-  const CommandLimits limits{o.max_v, o.max_reverse_v, o.max_omega};
+  const CommandLimits limits = command_limits(config.env.observation);
   std::unique_ptr<DynamicShield> shield, eval_shield;
   if (config.shield) {
     shield = std::make_unique<DynamicShield>(DynamicShieldConfig{}, limits);
@@ -394,12 +400,7 @@ EvalResult train_td3(Td3TrainingConfig config, const TrainingOutputs& outputs, s
       td3.act(obs.data(), action);
       config.noise.apply(action, 2, step, rng);
     }
-    if (shield) {
-      const Simulation& sim = env.simulation();
-      shield->observe(sim.last_scan(), sim.sensor_pose(), sim.time());
-      const Twist command = shield->filter(env.observation().action_to_command(action), sim.pose());
-      if (shield->intervened()) env.observation().command_to_action(command, action);
-    }
+    if (shield) shield_action(*shield, env, action);
     const NavStep s = env.step(action);
     td3.add_transition(obs.data(), action, static_cast<float>(s.reward), s.obs, s.terminal);
     std::copy(s.obs, s.obs + obs_dim, obs.begin());

@@ -25,7 +25,7 @@ Mlp stop_policy(int obs_dim) {
 }
 
 DynamicShield make_shield(const NavEnvConfig& c) {
-  return DynamicShield(DynamicShieldConfig{}, {c.observation.max_v, c.observation.max_reverse_v, c.observation.max_omega});
+  return DynamicShield(DynamicShieldConfig{}, command_limits(c.observation));
 }
 
 TEST(ShieldedEvaluation, DodgesObstaclesThatWouldHitAStillRobot) {

@@ -7,6 +7,7 @@
 /// policy's). Without a predicted contact with a moving obstacle it never changes the command,
 /// so static obstacles stay the policy's (and the costmap safety filter's) business.
 #include <fhdrl/control/moving_obstacle_tracker.hpp>
+#include <fhdrl/control/policy_observation.hpp>
 #include <fhdrl/core/laser_scan.hpp>
 #include <fhdrl/core/types.hpp>
 
@@ -37,6 +38,9 @@ struct CommandLimits {
   double max_reverse_v = 0.0;   ///< m/s backwards
   double max_omega = 1.82;      ///< rad/s
 };
+
+/// The range of a policy's commands (PolicyObservation::action_to_command) as shield limits.
+CommandLimits command_limits(const PolicyObservationConfig& observation);
 
 class DynamicShield {
  public:

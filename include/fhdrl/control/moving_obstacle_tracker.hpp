@@ -69,6 +69,9 @@ class MovingObstacleTracker {
   const std::vector<TrackedObstacle>& tracks() const { return tracks_; }
   /// Whether a track is trusted and moving (age >= min_age, speed >= min_speed).
   bool is_moving(const TrackedObstacle& track) const;
+  /// Per beam of the last scan: its return in the map frame (meaningful only where the beam had a
+  /// return at or beyond range_min).
+  const std::vector<Vec2>& points() const { return points_; }
   /// Per beam of the last scan: whether its return belongs to a moving track's blob.
   const std::vector<std::uint8_t>& moving_beams() const { return moving_beams_; }
   const MovingObstacleTrackerConfig& config() const { return config_; }
