@@ -29,6 +29,16 @@ std::string number(double v) {
 
 float clip_unit(float a) { return std::min(1.0f, std::max(-1.0f, a)); }
 
+// The sector of a robot-frame angle: `sectors` equal sectors counter-clockwise, sector 0 centred on
+// the heading (shifted by half a sector); the small epsilon keeps a beam exactly on a boundary (e.g.
+// 7.5 deg with 24 sectors) deterministic across platforms.
+int sector_of(double angle, int sectors) {
+  const double width = 2.0 * M_PI / sectors;
+  double a = std::fmod(angle + 0.5 * width + 1e-9, 2.0 * M_PI);
+  if (a < 0.0) a += 2.0 * M_PI;
+  return std::min(sectors - 1, static_cast<int>(a / width));
+}
+
 }  // namespace
 
 void PolicyObservationConfig::validate() const {
@@ -99,14 +109,7 @@ void PolicyObservation::update_sector_table(const LaserScan& scan) {
                     cached_increment_ == scan.angle_increment;
   if (same) return;
   beam_sector_.resize(scan.size());
-  const double width = 2.0 * M_PI / config_.sectors;
-  for (std::size_t i = 0; i < scan.size(); ++i) {
-    // Shift by half a sector so sector 0 is centred on the robot's heading; the small epsilon keeps
-    // a beam exactly on a boundary (e.g. 7.5 deg with 24 sectors) deterministic across platforms.
-    double a = std::fmod(scan.angle(i) + 0.5 * width + 1e-9, 2.0 * M_PI);
-    if (a < 0.0) a += 2.0 * M_PI;
-    beam_sector_[i] = std::min(config_.sectors - 1, static_cast<int>(a / width));
-  }
+  for (std::size_t i = 0; i < scan.size(); ++i) beam_sector_[i] = sector_of(scan.angle(i), config_.sectors);
   cached_angle_min_ = scan.angle_min;
   cached_increment_ = scan.angle_increment;
 }
@@ -150,14 +153,6 @@ SectorClosing::SectorClosing(int sectors, double range_max) : sectors_(sectors),
   before_.assign(static_cast<std::size_t>(sectors), 0.0f);
 }
 
-int SectorClosing::sector_of(double angle) const {
-  // As PolicyObservation's table: sector 0 centred on the heading, counter-clockwise.
-  const double width = 2.0 * M_PI / sectors_;
-  double a = std::fmod(angle + 0.5 * width + 1e-9, 2.0 * M_PI);
-  if (a < 0.0) a += 2.0 * M_PI;
-  return std::min(sectors_ - 1, static_cast<int>(a / width));
-}
-
 void SectorClosing::update(const LaserScan& scan, double yaw, float* out) {
   const float cap = static_cast<float>(range_max_);
   auto pool = [&](const std::vector<float>& ranges, double angle_min, double increment, double shift,
@@ -166,7 +161,8 @@ void SectorClosing::update(const LaserScan& scan, double yaw, float* out) {
     for (std::size_t i = 0; i < ranges.size(); ++i) {
       const float r = ranges[i];
       if (!LaserScan::is_hit(r)) continue;
-      float& slot = pooled[static_cast<std::size_t>(sector_of(angle_min + increment * static_cast<double>(i) + shift))];
+      const double angle = angle_min + increment * static_cast<double>(i) + shift;
+      float& slot = pooled[static_cast<std::size_t>(sector_of(angle, sectors_))];
       slot = std::min(slot, std::min(cap, std::max(0.0f, r)));
     }
   };

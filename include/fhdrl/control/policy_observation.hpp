@@ -84,8 +84,6 @@ class SectorClosing {
   void update(const LaserScan& scan, double yaw, float* out);
 
  private:
-  int sector_of(double robot_frame_angle) const;
-
   int sectors_;
   double range_max_;
   std::vector<float> previous_ranges_;
