@@ -3,6 +3,8 @@
 #include <fhdrl/exploration/benchmark.hpp>
 #include <fhdrl/io/atomic_file.hpp>
 
+#include "apps/app_runner.hpp"
+
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -23,10 +25,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string binary() {
-  if (const char* dir = std::getenv("FHDRL_BIN_DIR")) return std::string(dir) + "/fhdrl_bench";
-  return (fs::read_symlink("/proc/self/exe").parent_path().parent_path() / "fhdrl_bench").string();
-}
+std::string binary() { return test::app_binary("fhdrl_bench"); }
 
 std::string scenario1() {
   const char* data = std::getenv("FHDRL_DATA_DIR");

@@ -2,10 +2,10 @@
 #include <fhdrl/core/occupancy_grid.hpp>
 #include <fhdrl/io/map_io.hpp>
 
+#include "apps/app_runner.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-
-#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdio>
@@ -20,28 +20,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct RunResult {
-  int status = -1;
-  std::string output;  // stdout and stderr together
-};
-
-std::string binary() {
-  if (const char* dir = std::getenv("FHDRL_BIN_DIR")) return std::string(dir) + "/fhdrl_frontiers";
-  // ctest may not pass FHDRL_BIN_DIR (see the report on tests/CMakeLists.txt); the apps sit in the
-  // build folder, one level above this executable's tests/ folder.
-  return (fs::read_symlink("/proc/self/exe").parent_path().parent_path() / "fhdrl_frontiers").string();
-}
+using RunResult = test::AppRun;
 
 RunResult run_app(const std::string& args, bool merge_stderr = true) {
-  RunResult r;
-  const std::string cmd = binary() + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return r;
-  char buf[4096];
-  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, pipe)) > 0;) r.output.append(buf, n);
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  return r;
+  return test::run_app("fhdrl_frontiers", args, merge_stderr);
 }
 
 long double reference_D(long double d, long double a = 1.6L, long double b = 4.9L) {

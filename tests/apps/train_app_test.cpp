@@ -1,11 +1,9 @@
 // Runs the built fhdrl_train: its --eval JSON, the stand-still baseline, and its errors.
+#include "apps/app_runner.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <sys/wait.h>
-
-#include <array>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -16,27 +14,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string binary() {
-  if (const char* dir = std::getenv("FHDRL_BIN_DIR")) return std::string(dir) + "/fhdrl_train";
-  return (fs::read_symlink("/proc/self/exe").parent_path().parent_path() / "fhdrl_train").string();
-}
-
-struct AppRun {
-  int rc = -1;
-  std::string out;  // stdout and stderr
-};
-
-AppRun run(const std::string& args) {
-  AppRun r;
-  FILE* p = ::popen((binary() + " " + args + " 2>&1").c_str(), "r");
-  if (p == nullptr) return r;
-  std::array<char, 4096> buf{};
-  std::size_t n = 0;
-  while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
-  const int status = ::pclose(p);
-  r.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+test::AppRun run(const std::string& args) { return test::run_app("fhdrl_train", args); }
 
 std::string shipped_weights() {
   const char* data = std::getenv("FHDRL_DATA_DIR");
@@ -44,9 +22,9 @@ std::string shipped_weights() {
 }
 
 TEST(TrainApp, EvalPrintsOneJsonLineWithTheAcceptanceFields) {
-  const AppRun r = run("--eval " + shipped_weights() + " --episodes 4 --dynamic-obstacles 0 --seed 3");
-  ASSERT_EQ(r.rc, 0) << r.out;
-  const auto j = nlohmann::json::parse(r.out);
+  const test::AppRun r = run("--eval " + shipped_weights() + " --episodes 4 --dynamic-obstacles 0 --seed 3");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.output);
   EXPECT_EQ(j.at("episodes"), 4);
   for (const char* key : {"success_rate", "collision_rate", "timeout_rate", "mean_time_s"}) EXPECT_TRUE(j.contains(key)) << key;
   const int goals = j.at("goals"), collisions = j.at("collisions"), timeouts = j.at("timeouts");
@@ -58,23 +36,23 @@ TEST(TrainApp, EvalPrintsOneJsonLineWithTheAcceptanceFields) {
   ASSERT_TRUE(j.contains("actor_only"));
   EXPECT_FALSE(j.at("actor_only").at("shield").get<bool>());
   EXPECT_EQ(j.at("actor_only").at("episodes"), 4);
-  const AppRun bare = run("--eval " + shipped_weights() + " --episodes 4 --dynamic-obstacles 0 --seed 3 --no-shield");
-  ASSERT_EQ(bare.rc, 0) << bare.out;
-  const auto b = nlohmann::json::parse(bare.out);
+  const test::AppRun bare = run("--eval " + shipped_weights() + " --episodes 4 --dynamic-obstacles 0 --seed 3 --no-shield");
+  ASSERT_EQ(bare.status, 0) << bare.output;
+  const auto b = nlohmann::json::parse(bare.output);
   EXPECT_FALSE(b.at("shield").get<bool>());
   EXPECT_FALSE(b.contains("actor_only"));
   EXPECT_EQ(b.at("goals"), j.at("actor_only").at("goals"));
 }
 
 TEST(TrainApp, StandStillBaselineTimesOutWithoutObstaclesAndIsHitAmongThem) {
-  AppRun r = run("--eval-baseline stop --episodes 6 --dynamic-obstacles 0");
-  ASSERT_EQ(r.rc, 0) << r.out;
-  auto j = nlohmann::json::parse(r.out);
+  test::AppRun r = run("--eval-baseline stop --episodes 6 --dynamic-obstacles 0");
+  ASSERT_EQ(r.status, 0) << r.output;
+  auto j = nlohmann::json::parse(r.output);
   EXPECT_EQ(j.at("timeouts"), 6) << "a robot that never moves in a static arena neither arrives nor hits";
   EXPECT_EQ(j.at("collisions"), 0);
   r = run("--eval-baseline stop --episodes 40 --dynamic-obstacles 6");
-  ASSERT_EQ(r.rc, 0) << r.out;
-  j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(r.status, 0) << r.output;
+  j = nlohmann::json::parse(r.output);
   EXPECT_EQ(j.at("goals"), 0);
   EXPECT_GT(j.at("collisions").get<int>(), 0) << "six bouncing obstacles find a still robot within 60 s";
 }
@@ -82,17 +60,17 @@ TEST(TrainApp, StandStillBaselineTimesOutWithoutObstaclesAndIsHitAmongThem) {
 TEST(TrainApp, CorruptWeightsAndBadOptionsFailNamingTheProblem) {
   const std::string bad = (fs::path(::testing::TempDir()) / "corrupt.safetensors").string();
   std::ofstream(bad) << "this is not a safetensors file";
-  AppRun r = run("--eval " + bad);
-  EXPECT_NE(r.rc, 0);
-  EXPECT_NE(r.out.find("corrupt.safetensors"), std::string::npos) << r.out;
+  test::AppRun r = run("--eval " + bad);
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("corrupt.safetensors"), std::string::npos) << r.output;
   r = run("--eval-baseline sideways");
-  EXPECT_NE(r.rc, 0);
+  EXPECT_NE(r.status, 0);
   r = run("--eval " + shipped_weights() + " --lidar-noise 2");
-  EXPECT_NE(r.rc, 0);
-  EXPECT_NE(r.out.find("--lidar-noise"), std::string::npos) << r.out;
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("--lidar-noise"), std::string::npos) << r.output;
   r = run("--steps 10");
-  EXPECT_NE(r.rc, 0);
-  EXPECT_NE(r.out.find("--out"), std::string::npos) << r.out;
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("--out"), std::string::npos) << r.output;
 }
 
 }  // namespace
