@@ -43,6 +43,16 @@ Pose2 head_on(DynamicShield& shield, double x0, double v, double c0, double spee
   return pose;
 }
 
+// A robot standing at `robot` watches a 0.3 m cylinder that starts at `start` and moves by
+// `per_scan` between its 11 scans, 0.2 s apart (t = 0 .. 2 s).
+void observe_cylinder(DynamicShield& shield, const Pose2& robot, const Vec2& start, const Vec2& per_scan) {
+  for (int k = 0; k <= 10; ++k) {
+    World world;
+    world.circles.push_back({start + per_scan * k, kRadius});
+    shield.observe(cast(world, robot), robot, 0.2 * k);
+  }
+}
+
 // The moving tracks of the shield's tracker.
 std::vector<TrackedObstacle> moving_tracks(const DynamicShield& shield) {
   std::vector<TrackedObstacle> out;
@@ -84,11 +94,7 @@ TEST(DynamicShield, PassesThePolicyThroughWithoutAMovingThreat) {
   // A moving cylinder that never comes within reach: it crosses 2 m ahead at 0.2 m/s along +y, so
   // its predicted centre stays 2 m or more away, far beyond 0.21 + 0.15 + 0.05.
   DynamicShield crossing(DynamicShieldConfig{}, CommandLimits{});
-  for (int k = 0; k <= 10; ++k) {
-    World world;
-    world.circles.push_back({Vec2(2.0, -0.2 + 0.04 * k), kRadius});
-    crossing.observe(cast(world, pose), pose, 0.2 * k);
-  }
+  observe_cylinder(crossing, pose, Vec2(2.0, -0.2), Vec2(0.0, 0.04));
   ASSERT_EQ(moving_tracks(crossing).size(), 1u);
   const Twist still{0.0, 0.0};
   EXPECT_EQ(crossing.time_to_contact(still, pose, false), kInf);
@@ -196,11 +202,7 @@ TEST(DynamicShield, ReturnsOfAMovingTrackAreNotStaticObstacles) {
   const Pose2 pose{0.0, 0.0, 0.0};
   const Twist forward{0.26, 0.0};
   DynamicShield shield(DynamicShieldConfig{}, CommandLimits{});
-  for (int k = 0; k <= 10; ++k) {
-    World world;
-    world.circles.push_back({Vec2(0.6, -0.8 + 0.08 * k), kRadius});
-    shield.observe(cast(world, pose), pose, 0.2 * k);
-  }
+  observe_cylinder(shield, pose, Vec2(0.6, -0.8), Vec2(0.0, 0.08));
   ASSERT_EQ(moving_tracks(shield).size(), 1u);
   EXPECT_EQ(shield.time_to_contact(forward, pose, false), kInf);
   EXPECT_EQ(shield.time_to_contact(forward, pose, true), kInf);
