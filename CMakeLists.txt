@@ -30,7 +30,7 @@ find_package(octomap REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
-# ---- modules, lowest level first; a module links only downward (DESIGN.md) ----
+# ---- modules, lowest level first; a module links only downward (docs/design/architecture.md) ----
 fhdrl_add_module(core        PUBLIC Eigen3::Eigen)
 fhdrl_add_module(io          PUBLIC fhdrl::core PRIVATE yaml-cpp opencv_core opencv_imgcodecs nlohmann_json::nlohmann_json)
 fhdrl_add_module(frontier    PUBLIC fhdrl::core)
@@ -42,8 +42,12 @@ fhdrl_add_module(planning    PUBLIC fhdrl::core PRIVATE opencv_core opencv_imgpr
 fhdrl_add_module(control     PUBLIC fhdrl::core fhdrl::nn fhdrl::planning)
 fhdrl_add_module(viz         PUBLIC fhdrl::core fhdrl::frontier opencv_core PRIVATE fhdrl::io opencv_imgproc opencv_imgcodecs opencv_videoio)
 fhdrl_add_module(exploration PUBLIC fhdrl::core fhdrl::io fhdrl::frontier fhdrl::scoring fhdrl::mapping
-                                    fhdrl::sim fhdrl::nn fhdrl::planning fhdrl::control fhdrl::viz
+                                    fhdrl::sim fhdrl::nn fhdrl::planning fhdrl::control
                              PRIVATE nlohmann_json::nlohmann_json yaml-cpp)
+fhdrl_add_module(learning    PUBLIC fhdrl::core fhdrl::io fhdrl::nn fhdrl::sim fhdrl::control
+                             PRIVATE nlohmann_json::nlohmann_json yaml-cpp)
+fhdrl_add_module(benchmark   PUBLIC fhdrl::exploration fhdrl::io fhdrl::viz
+                             PRIVATE nlohmann_json::nlohmann_json)
 
 add_library(fhdrl INTERFACE)
 add_library(fhdrl::fhdrl ALIAS fhdrl)
@@ -52,21 +56,23 @@ install(TARGETS fhdrl EXPORT fhdrlTargets)
 
 if(FHDRL_BUILD_APPS)
   find_package(CLI11 REQUIRED)
-  file(GLOB FHDRL_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)
-  # Apps that need only part of the library link only that part (the rest link the umbrella).
+  # apps/app_common: what every app shares (option helpers, the shipped-file lookup, the exit-code rule).
+  add_library(fhdrl_app_common STATIC apps/app_common.cpp)
+  target_include_directories(fhdrl_app_common PUBLIC ${PROJECT_SOURCE_DIR}/apps)
+  target_link_libraries(fhdrl_app_common PUBLIC fhdrl::core CLI11::CLI11 PRIVATE fhdrl_warnings)
+  target_compile_definitions(fhdrl_app_common PRIVATE FHDRL_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+                                                      FHDRL_INSTALLED_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/fhdrl")
+  # Each app links the one product it wires up.
+  set(FHDRL_APP_LIBS_fhdrl_explore fhdrl::exploration fhdrl::viz)
   set(FHDRL_APP_LIBS_fhdrl_frontiers fhdrl::io fhdrl::frontier fhdrl::scoring fhdrl::planning fhdrl::viz)
-  foreach(app_source ${FHDRL_APP_SOURCES})
-    get_filename_component(app ${app_source} NAME_WE)
-    add_executable(${app} ${app_source})
-    if(DEFINED FHDRL_APP_LIBS_${app})
-      set(app_libs ${FHDRL_APP_LIBS_${app}})
-    else()
-      set(app_libs fhdrl::fhdrl)
-    endif()
-    target_link_libraries(${app} PRIVATE ${app_libs} CLI11::CLI11 nlohmann_json::nlohmann_json fhdrl_warnings)
-    target_compile_definitions(${app} PRIVATE FHDRL_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
-                                              FHDRL_INSTALLED_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/fhdrl")
+  set(FHDRL_APP_LIBS_fhdrl_bench fhdrl::benchmark)
+  set(FHDRL_APP_LIBS_fhdrl_train fhdrl::learning)
+  set(FHDRL_APPS "")
+  foreach(app fhdrl_explore fhdrl_frontiers fhdrl_bench fhdrl_train)
+    add_executable(${app} apps/${app}.cpp)
+    target_link_libraries(${app} PRIVATE ${FHDRL_APP_LIBS_${app}} fhdrl_app_common nlohmann_json::nlohmann_json fhdrl_warnings)
     install(TARGETS ${app} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+    list(APPEND FHDRL_APPS ${app})
   endforeach()
 endif()
 

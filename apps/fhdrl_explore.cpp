@@ -9,6 +9,8 @@
 #include <fhdrl/viz/map_image.hpp>
 #include <fhdrl/viz/trajectory_figure.hpp>
 
+#include "app_common.hpp"
+
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
@@ -20,14 +22,6 @@
 #include <sstream>
 
 namespace {
-
-std::string default_map() {
-  for (const char* dir : {FHDRL_DATA_DIR, FHDRL_INSTALLED_DATA_DIR}) {
-    const std::string path = std::string(dir) + "/maps/scenario2.yaml";
-    if (std::filesystem::exists(path)) return path;
-  }
-  return std::string(FHDRL_DATA_DIR) + "/maps/scenario2.yaml";
-}
 
 // One line, redrawn in place, only on a terminal.
 class ProgressLine {
@@ -77,104 +71,104 @@ fhdrl::TrajectoryFigure figure_of(const fhdrl::ExplorationTrial& trial, bool liv
   return f;
 }
 
-}  // namespace
+const char* kDescription =
+    "Runs one autonomous exploration trial in simulation: a Turtlebot3 waffle_pi with a 360-beam lidar\n"
+    "builds its own map (log-odds), detects frontiers, picks one with a selector, plans with A* on a\n"
+    "Nav2-style costmap and drives there, until no reachable frontier is left.\n\n"
+    "Selectors: fh (the FH-DRL paper: h = gamma*D + (1-gamma)*O), fh-as-coded (the authors' ROS 2 code),\n"
+    "nf (nearest frontier), cfe (utility/cost), gdae (GDAE's heuristic without global goal).\n\n"
+    "Example:\n  fhdrl_explore --map data/maps/scenario3.yaml --selector nf --seed 2 --out out/nf_s3\n"
+    "writes out/nf_s3/summary.json (metrics and every collision), timeline.csv and trajectory.png.\n\n"
+    "Controllers: classical (A* + Regulated Pure Pursuit) or td3 (the trained policy; its goal mode\n"
+    "carrot|frontier, safety filter and shield are in the td3_controller section of --config, see\n"
+    "configs/default.yaml). A flag overrides the --config file only when it is given.";
 
-int main(int argc, char** argv) {
-  CLI::App app{
-      "Runs one autonomous exploration trial in simulation: a Turtlebot3 waffle_pi with a 360-beam lidar\n"
-      "builds its own map (log-odds), detects frontiers, picks one with a selector, plans with A* on a\n"
-      "Nav2-style costmap and drives there, until no reachable frontier is left.\n\n"
-      "Selectors: fh (the FH-DRL paper: h = gamma*D + (1-gamma)*O), fh-as-coded (the authors' ROS 2 code),\n"
-      "nf (nearest frontier), cfe (utility/cost), gdae (GDAE's heuristic without global goal).\n\n"
-      "Example:\n  fhdrl_explore --map data/maps/scenario3.yaml --selector nf --seed 2 --out out/nf_s3\n"
-      "writes out/nf_s3/summary.json (metrics and every collision), timeline.csv and trajectory.png.\n\n"
-      "Controllers: classical (A* + Regulated Pure Pursuit) or td3 (the trained policy; its goal mode\n"
-      "carrot|frontier and safety filter are in the td3_controller section of --config, see\n"
-      "configs/default.yaml)."};
-  std::string map_path = default_map();
-  std::string selector = "fh";
-  std::string controller = "classical";
-  std::string weights;
-  std::string config_path;
-  std::string start_text;
-  std::string out_dir;
-  std::string video_path;
+struct Options {
+  std::string map_path, controller = "classical", weights, config_path, start_text, out_dir, video_path;
+  std::optional<std::string> selector, mapper;
   std::uint64_t seed = 1;
   std::optional<double> time_limit;
   std::optional<int> dynamic_obstacles;
-  std::string mapper;
-  app.add_option("--map", map_path, "ROS map_server YAML of the ground-truth world")->capture_default_str();
-  app.add_option("--selector", selector, "frontier selector: fh, fh-as-coded, nf, cfe, gdae")->capture_default_str();
-  app.add_option("--controller", controller, "local controller: classical (regulated pure pursuit) or td3")
+};
+
+void add_options(CLI::App& app, Options& o) {
+  app.add_option("--map", o.map_path, "ROS map_server YAML of the ground-truth world [default: the shipped scenario2.yaml]");
+  app.add_option("--selector", o.selector, "frontier selector: fh, fh-as-coded, nf, cfe, gdae [default fh]");
+  app.add_option("--controller", o.controller, "local controller: classical (regulated pure pursuit) or td3")
       ->capture_default_str();
-  app.add_option("--weights", weights, "TD3 actor (safetensors) for --controller td3 [default: the shipped one]");
-  app.add_option("--seed", seed, "seed of every random draw (start pose, obstacles, noise)")->capture_default_str();
-  app.add_option("--start", start_text, "start pose X,Y,YAW (metres, radians, map frame) [default: drawn from the seed]");
-  app.add_option("--config", config_path, "YAML overriding defaults (see configs/default.yaml)");
-  app.add_option("--time-limit", time_limit, "simulated seconds before giving up [default 10800]");
-  app.add_option("--dynamic-obstacles", dynamic_obstacles, "number of moving obstacles [default 0]");
-  app.add_option("--mapper", mapper, "mapping backend: logodds or octomap [default logodds]");
-  app.add_option("--out", out_dir, "directory for summary.json, timeline.csv, trajectory.png");
-  app.add_option("--video", video_path, "write the run as a video (.mp4 or .avi)");
-  CLI11_PARSE(app, argc, argv);
+  app.add_option("--weights", o.weights, "TD3 actor (safetensors) for --controller td3 [default: the shipped one]");
+  app.add_option("--seed", o.seed, "seed of every random draw (start pose, obstacles, noise)")->capture_default_str();
+  app.add_option("--start", o.start_text, "start pose X,Y,YAW (metres, radians, map frame) [default: drawn from the seed]");
+  app.add_option("--config", o.config_path, "YAML overriding defaults (see configs/default.yaml)");
+  app.add_option("--time-limit", o.time_limit, "simulated seconds before giving up [default 10800]");
+  app.add_option("--dynamic-obstacles", o.dynamic_obstacles, "number of moving obstacles [default 0]");
+  app.add_option("--mapper", o.mapper, "mapping backend: logodds or octomap [default logodds]");
+  app.add_option("--out", o.out_dir, "directory for summary.json, timeline.csv, trajectory.png");
+  app.add_option("--video", o.video_path, "write the run as a video (.mp4 or .avi)");
+}
 
-  try {
-    fhdrl::ExplorationConfig config;
-    if (!config_path.empty()) config = fhdrl::load_exploration_config(config_path);
-    config.selector = selector;
-    if (time_limit) config.loop.time_limit_s = *time_limit;
-    if (dynamic_obstacles) config.sim.obstacles.count = *dynamic_obstacles;
-    if (!mapper.empty()) config.mapper = mapper;
-    fhdrl::make_selector(config.selector, config.heuristic);  // names a bad selector before any work
-    config.validate();
+// The config file first, then each flag that was given.
+fhdrl::ExplorationConfig config_of(const Options& o) {
+  fhdrl::ExplorationConfig config;
+  if (!o.config_path.empty()) config = fhdrl::load_exploration_config(o.config_path);
+  if (o.selector) config.selector = *o.selector;
+  if (o.time_limit) config.loop.time_limit_s = *o.time_limit;
+  if (o.dynamic_obstacles) config.sim.obstacles.count = *o.dynamic_obstacles;
+  if (o.mapper) config.mapper = *o.mapper;
+  fhdrl::make_selector(config.selector, config.heuristic);  // names a bad selector before any work
+  config.validate();
+  return config;
+}
 
-    const fhdrl::LoadedMap map = fhdrl::load_map(map_path);
-    fhdrl::Pose2 start;
-    if (!start_text.empty()) {
-      start = fhdrl::parse_pose(start_text, "--start");
-    } else {
-      start = fhdrl::default_start_pose(map.grid, config, seed);
+// Runs the trial with the progress line and, when asked, one video frame per simulated second.
+const fhdrl::TrialResult& run_trial(fhdrl::ExplorationTrial& trial, const std::string& video_path) {
+  std::optional<fhdrl::VideoRecorder> video;
+  if (!video_path.empty()) video.emplace(video_path, 10.0);
+  ProgressLine progress(isatty(fileno(stderr)) != 0);
+  double next_frame = 0.0;
+  const fhdrl::TrialResult& result = trial.run([&](const fhdrl::ExplorationTrial& t) {
+    progress.update(t);
+    if (video && t.time() + 1e-9 >= next_frame) {
+      video->add(fhdrl::render_trajectory(figure_of(t, true)));
+      next_frame += 1.0;  // played at 10 fps
     }
-    if (controller == "td3" && weights.empty()) {
-      // The shipped actor, wherever the app is run from: the source tree, else the installed data.
-      weights = fhdrl::default_weights_path(FHDRL_DATA_DIR);
-      const std::string installed = std::string(FHDRL_INSTALLED_DATA_DIR) + "/weights/td3_actor.safetensors";
-      if (!std::filesystem::exists(weights) && std::filesystem::exists(installed)) weights = installed;
-    }
-    auto local_controller = fhdrl::make_controller(controller, config, weights);
-    fhdrl::ExplorationTrial trial(map.grid, config, start, seed, std::move(local_controller));
+  });
+  progress.update(trial, true);
+  progress.finish();
+  if (video) video->close();
+  return result;
+}
 
-    if (!out_dir.empty()) std::filesystem::create_directories(out_dir);
-    std::optional<fhdrl::VideoRecorder> video;
-    if (!video_path.empty()) video.emplace(video_path, 10.0);
-    ProgressLine progress(isatty(fileno(stderr)) != 0);
-    double next_frame = 0.0;
-    const auto wall_start = std::chrono::steady_clock::now();
-    const fhdrl::TrialResult& result = trial.run([&](const fhdrl::ExplorationTrial& t) {
-      progress.update(t);
-      if (video && t.time() + 1e-9 >= next_frame) {
-        video->add(fhdrl::render_trajectory(figure_of(t, true)));
-        next_frame += 1.0;  // one frame per simulated second, played at 10 fps
-      }
-    });
-    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-    progress.update(trial, true);
-    progress.finish();
+int explore(Options o) {
+  const fhdrl::ExplorationConfig config = config_of(o);
+  const fhdrl::ControllerKind kind = fhdrl::parse_controller_kind(o.controller, "--controller");
+  if (o.map_path.empty()) o.map_path = fhdrl::app::shipped_map("scenario2.yaml");
+  const fhdrl::LoadedMap map = fhdrl::load_map(o.map_path);
+  const fhdrl::Pose2 start = o.start_text.empty() ? fhdrl::default_start_pose(map.grid, config, o.seed)
+                                                  : fhdrl::parse_pose(o.start_text, "--start");
+  if (kind == fhdrl::ControllerKind::Td3 && o.weights.empty()) o.weights = fhdrl::app::shipped_weights();
+  fhdrl::ExplorationTrial trial(map.grid, config, start, o.seed, fhdrl::make_controller(kind, config, o.weights));
 
-    fhdrl::TrialInfo info{map_path, selector, controller, seed, start, wall_s};
-    if (video) video->close();
-    if (!out_dir.empty()) {
-      fhdrl::write_trial_report(out_dir, result, info);
-      fhdrl::write_png(fhdrl::render_trajectory(figure_of(trial, false)), out_dir + "/trajectory.png");
-    }
-    std::cout << fhdrl::summary_json(result, info);
-    if (!out_dir.empty()) std::cerr << "outputs in " << out_dir << "/ (summary.json, timeline.csv, trajectory.png)\n";
-    return result.completed ? 0 : 2;
-  } catch (const fhdrl::Error& e) {
-    std::cerr << "fhdrl_explore: error: " << e.what() << "\n";
-    return 1;
-  } catch (const std::exception& e) {
-    std::cerr << "fhdrl_explore: unexpected error: " << e.what() << "\n";
-    return 1;
+  if (!o.out_dir.empty()) std::filesystem::create_directories(o.out_dir);
+  const auto wall_start = std::chrono::steady_clock::now();
+  const fhdrl::TrialResult& result = run_trial(trial, o.video_path);
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+
+  const fhdrl::TrialInfo info{o.map_path, config.selector, o.controller, o.seed, start, wall_s};
+  if (!o.out_dir.empty()) {
+    fhdrl::write_trial_report(o.out_dir, result, info);
+    fhdrl::write_png(fhdrl::render_trajectory(figure_of(trial, false)), o.out_dir + "/trajectory.png");
   }
+  std::cout << fhdrl::summary_json(result, info);
+  if (!o.out_dir.empty()) std::cerr << "outputs in " << o.out_dir << "/ (summary.json, timeline.csv, trajectory.png)\n";
+  return result.completed ? fhdrl::app::kExitOk : fhdrl::app::kExitTrialsFailed;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{kDescription, "fhdrl_explore"};
+  Options options;
+  add_options(cli, options);
+  return fhdrl::app::run(cli, argc, argv, [&] { return explore(options); });
 }

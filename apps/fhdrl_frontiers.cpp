@@ -1,12 +1,15 @@
 // fhdrl_frontiers: detect, score and rank the frontiers of a map seen from one robot pose.
 #include <fhdrl/core/error.hpp>
 #include <fhdrl/core/pose_text.hpp>
+#include <fhdrl/core/text.hpp>
 #include <fhdrl/frontier/frontier_detector.hpp>
 #include <fhdrl/io/map_io.hpp>
 #include <fhdrl/planning/inflation.hpp>
 #include <fhdrl/scoring/frontier_selector.hpp>
 #include <fhdrl/viz/frontier_figure.hpp>
 #include <fhdrl/viz/map_image.hpp>
+
+#include "app_common.hpp"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -38,107 +41,110 @@ Example:
 
 std::string fixed(double v, int digits) {
   if (!std::isfinite(v)) return v > 0 ? "inf" : (v < 0 ? "-inf" : "nan");
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
+  return format_fixed(v, digits);
 }
 
 nlohmann::json optional_number(const std::optional<double>& v) {
   return v && std::isfinite(*v) ? nlohmann::json(*v) : nlohmann::json(nullptr);
 }
 
-int run(int argc, char** argv) {
-  CLI::App app{kDescription, "fhdrl_frontiers"};
+struct Options {
   std::string map_path, pose_text, png_path, selector_name = "fh";
   HeuristicConfig heuristic;
   bool json = false;
-  app.add_option("--map", map_path, "map_server YAML file")->required();
-  app.add_option("--pose", pose_text, "robot pose X,Y,YAW in the map frame (metres, radians)")->required();
-  app.add_option("--selector", selector_name, "fh | fh-as-coded | nf | cfe | gdae")->capture_default_str();
-  app.add_option("--alpha", heuristic.alpha, "D: where the slope begins (m)")->capture_default_str();
-  app.add_option("--beta", heuristic.beta, "D: steepness (m)")->capture_default_str();
-  app.add_option("--gamma", heuristic.gamma, "weight of D in h, in [0,1]")->capture_default_str();
-  app.add_flag("--json", json, "print JSON instead of a table");
-  app.add_option("--png", png_path, "also write the frontier figure to this PNG");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  }
+};
 
-  const Pose2 robot = parse_pose(pose_text, "--pose");
-  auto selector = make_selector(selector_name, heuristic);  // validates the heuristic too
-  const LoadedMap map = load_map(map_path);
-  const OccupancyGrid& grid = map.grid;
-  const Costmap costmap = inflate(grid, InflationConfig{});
+void add_options(CLI::App& app, Options& o) {
+  app.add_option("--map", o.map_path, "map_server YAML file")->required();
+  app.add_option("--pose", o.pose_text, "robot pose X,Y,YAW in the map frame (metres, radians)")->required();
+  app.add_option("--selector", o.selector_name, "fh | fh-as-coded | nf | cfe | gdae")->capture_default_str();
+  app.add_option("--alpha", o.heuristic.alpha, "D: where the slope begins (m)")->capture_default_str();
+  app.add_option("--beta", o.heuristic.beta, "D: steepness (m)")->capture_default_str();
+  app.add_option("--gamma", o.heuristic.gamma, "weight of D in h, in [0,1]")->capture_default_str();
+  app.add_flag("--json", o.json, "print JSON instead of a table");
+  app.add_option("--png", o.png_path, "also write the frontier figure to this PNG");
+}
 
-  const Cell rc = grid.geometry.cell_of(robot.position());
-  if (!grid.geometry.contains(rc)) {
-    const Vec2 hi = grid.geometry.max_corner();
-    throw ParameterError("--pose", "(" + fixed(robot.x, 3) + ", " + fixed(robot.y, 3) + ") is outside the map " + map_path +
-                                       " which spans [" + fixed(grid.geometry.origin.x(), 3) + ", " +
-                                       fixed(hi.x(), 3) + "] x [" + fixed(grid.geometry.origin.y(), 3) + ", " +
-                                       fixed(hi.y(), 3) + "] m");
+// The robot must stand on a known, traversable cell of the map for the frontiers to mean anything.
+void require_free_pose(const Costmap& costmap, const Pose2& robot, const std::string& map_path) {
+  const GridGeometry& g = costmap.geometry;
+  const std::string where = "(" + fixed(robot.x, 3) + ", " + fixed(robot.y, 3) + ")";
+  const Cell rc = g.cell_of(robot.position());
+  if (!g.contains(rc)) {
+    const Vec2 hi = g.max_corner();
+    throw ParameterError("--pose", where + " is outside the map " + map_path + " which spans [" +
+                                       fixed(g.origin.x(), 3) + ", " + fixed(hi.x(), 3) + "] x [" +
+                                       fixed(g.origin.y(), 3) + ", " + fixed(hi.y(), 3) + "] m");
   }
   const std::uint8_t cost = costmap.at(rc);
-  if (!Costmap::traversable(cost)) {
-    const std::string what = cost == Costmap::kLethal       ? "an obstacle"
-                             : cost == Costmap::kInscribed  ? "an inscribed cell (too close to an obstacle)"
-                                                            : "unknown space";
-    throw ParameterError("--pose", "(" + fixed(robot.x, 3) + ", " + fixed(robot.y, 3) + ") lies in " + what + " of " +
-                                       map_path + "; pick a free cell");
+  if (Costmap::traversable(cost)) return;
+  const std::string what = cost == Costmap::kLethal      ? "an obstacle"
+                           : cost == Costmap::kInscribed ? "an inscribed cell (too close to an obstacle)"
+                                                         : "unknown space";
+  throw ParameterError("--pose", where + " lies in " + what + " of " + map_path + "; pick a free cell");
+}
+
+void print_json(const std::vector<Frontier>& frontiers, const Selection& sel) {
+  nlohmann::json out;
+  out["frontiers"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < frontiers.size(); ++i) {
+    const Frontier& f = frontiers[i];
+    const FrontierScore& s = sel.scores[i];
+    out["frontiers"].push_back({{"id", i},
+                                {"cells", f.cells.size()},
+                                {"length_m", f.length_m},
+                                {"centroid", {f.centroid.x(), f.centroid.y()}},
+                                {"radius_m", f.radius_m},
+                                {"D", optional_number(s.D)},
+                                {"O", optional_number(s.O)},
+                                {"h", optional_number(s.h)}});
   }
+  out["chosen"] = sel.chosen ? nlohmann::json(*sel.chosen) : nlohmann::json(nullptr);
+  std::cout << out.dump() << "\n";
+}
+
+void print_table(const std::vector<Frontier>& frontiers, const Selection& sel, const std::string& title) {
+  std::printf("%s\n", title.c_str());
+  std::printf("   %4s %6s %9s %20s %9s %9s %9s %10s %s\n", "id", "cells", "length_m", "centroid", "radius_m", "D", "O",
+              "h", "reachable");
+  for (std::size_t i = 0; i < frontiers.size(); ++i) {
+    const Frontier& f = frontiers[i];
+    const FrontierScore& s = sel.scores[i];
+    const std::string centroid = "(" + fixed(f.centroid.x(), 2) + ", " + fixed(f.centroid.y(), 2) + ")";
+    std::printf(" %c %4zu %6zu %9.2f %20s %9.3f %9s %9s %10s %s\n", sel.chosen == i ? '*' : ' ', i, f.cells.size(),
+                f.length_m, centroid.c_str(), f.radius_m, s.D ? fixed(*s.D, 4).c_str() : "-",
+                s.O ? fixed(*s.O, 4).c_str() : "-", fixed(s.h, 4).c_str(), s.reachable ? "yes" : "no");
+  }
+  if (!sel.chosen) std::printf("no reachable frontier\n");
+}
+
+int run(const Options& o) {
+  const Pose2 robot = parse_pose(o.pose_text, "--pose");
+  auto selector = make_selector(o.selector_name, o.heuristic);  // validates the heuristic too
+  const LoadedMap map = load_map(o.map_path);
+  const Costmap costmap = inflate(map.grid, InflationConfig{});
+  require_free_pose(costmap, robot, o.map_path);
 
   FrontierDetector detector;
-  const std::vector<Frontier> frontiers = detector.detect(grid, costmap, robot);
+  const std::vector<Frontier> frontiers = detector.detect(map.grid, costmap, robot);
   const Selection sel = selector->select(frontiers, SelectionContext{costmap, robot, &detector.path_distances()});
-
-  if (json) {
-    nlohmann::json out;
-    out["frontiers"] = nlohmann::json::array();
-    for (std::size_t i = 0; i < frontiers.size(); ++i) {
-      const Frontier& f = frontiers[i];
-      const FrontierScore& s = sel.scores[i];
-      out["frontiers"].push_back({{"id", i},
-                                  {"cells", f.cells.size()},
-                                  {"length_m", f.length_m},
-                                  {"centroid", {f.centroid.x(), f.centroid.y()}},
-                                  {"radius_m", f.radius_m},
-                                  {"D", optional_number(s.D)},
-                                  {"O", optional_number(s.O)},
-                                  {"h", optional_number(s.h)}});
-    }
-    out["chosen"] = sel.chosen ? nlohmann::json(*sel.chosen) : nlohmann::json(nullptr);
-    std::cout << out.dump() << "\n";
+  if (o.json) {
+    print_json(frontiers, sel);
   } else {
-    std::printf("%s: %zu frontiers, selector %s, robot (%.3f, %.3f, %.3f)\n", map_path.c_str(), frontiers.size(),
-                selector->name().c_str(), robot.x, robot.y, robot.yaw);
-    std::printf("   %4s %6s %9s %20s %9s %9s %9s %10s %s\n", "id", "cells", "length_m", "centroid", "radius_m", "D", "O",
-                "h", "reachable");
-    for (std::size_t i = 0; i < frontiers.size(); ++i) {
-      const Frontier& f = frontiers[i];
-      const FrontierScore& s = sel.scores[i];
-      const std::string centroid = "(" + fixed(f.centroid.x(), 2) + ", " + fixed(f.centroid.y(), 2) + ")";
-      std::printf(" %c %4zu %6zu %9.2f %20s %9.3f %9s %9s %10s %s\n", sel.chosen == i ? '*' : ' ', i, f.cells.size(),
-                  f.length_m, centroid.c_str(), f.radius_m, s.D ? fixed(*s.D, 4).c_str() : "-",
-                  s.O ? fixed(*s.O, 4).c_str() : "-", fixed(s.h, 4).c_str(), s.reachable ? "yes" : "no");
-    }
-    if (!sel.chosen) std::printf("no reachable frontier\n");
+    char title[256];
+    std::snprintf(title, sizeof title, "%s: %zu frontiers, selector %s, robot (%.3f, %.3f, %.3f)", o.map_path.c_str(),
+                  frontiers.size(), selector->name().c_str(), robot.x, robot.y, robot.yaw);
+    print_table(frontiers, sel, title);
   }
-  if (!png_path.empty()) write_png(draw_frontier_figure(grid, frontiers, robot, sel.chosen), png_path);
-  return 0;
+  if (!o.png_path.empty()) write_png(draw_frontier_figure(map.grid, frontiers, robot, sel.chosen), o.png_path);
+  return app::kExitOk;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const fhdrl::Error& e) {
-    std::cerr << "fhdrl_frontiers: error: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "fhdrl_frontiers: unexpected error: " << e.what() << "\n";
-    return 3;
-  }
+  CLI::App cli{kDescription, "fhdrl_frontiers"};
+  Options options;
+  add_options(cli, options);
+  return fhdrl::app::run(cli, argc, argv, [&] { return run(options); });
 }

@@ -1,7 +1,7 @@
 // nn micro-benchmarks: the shipped actor's single-observation forward (Eigen) beside the same
 // network in plain nested loops (the baseline), and one full TD3 update.
+#include <fhdrl/learning/td3.hpp>
 #include <fhdrl/nn/mlp_io.hpp>
-#include <fhdrl/nn/td3.hpp>
 
 #include <benchmark/benchmark.h>
 

@@ -2,7 +2,7 @@
 // (BM_ActorForward) that it follows: one tracker update on a 360-beam scan of the training arena
 // with 6 moving obstacles, and one filter() of a command, on episodes where it has threats to weigh.
 #include <fhdrl/control/dynamic_shield.hpp>
-#include <fhdrl/exploration/nav_env.hpp>
+#include <fhdrl/learning/nav_env.hpp>
 
 #include <benchmark/benchmark.h>
 

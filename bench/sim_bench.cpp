@@ -31,7 +31,7 @@ const std::optional<LoadedMap>& bench_map() {
 
 Pose2 bench_start(const OccupancyGrid& grid) {
   Rng rng(42);
-  return random_start_pose(grid, RobotConfig{}, rng);
+  return random_start_pose(grid, RobotDescription{}, rng);
 }
 
 // Arg 0: grid walk + per-obstacle tests (default); 1: b2World::RayCast through the broadphase.

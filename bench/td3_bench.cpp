@@ -1,8 +1,8 @@
 // TD3 policy pieces: observation building, one controller step, one training-environment step.
 #include <fhdrl/control/policy_observation.hpp>
 #include <fhdrl/control/td3_controller.hpp>
-#include <fhdrl/exploration/nav_env.hpp>
-#include <fhdrl/exploration/td3_training.hpp>
+#include <fhdrl/learning/nav_env.hpp>
+#include <fhdrl/learning/td3_training.hpp>
 
 #include <benchmark/benchmark.h>
 

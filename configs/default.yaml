@@ -1,14 +1,20 @@
-# fhdrl_explore / fhdrl_bench configuration: every key with its default. Pass a file holding only
-# the keys you change with --config; unknown keys are errors, so typos never fall back silently.
+# fhdrl_explore / fhdrl_bench configuration: every key, each at its compiled default (a test checks
+# both). Pass a file holding only the keys you change with --config; unknown keys are errors, so
+# typos never fall back silently. A nested struct is a nested mapping (td3_controller.collision).
+# The robot section is read first and fills what it implies (the radii and limits marked
+# "from robot" below); set those by hand only to differ on purpose: validation refuses a part that
+# disagrees with the robot or with another part, naming both fields.
 sim:
   physics_hz: 100.0            # fixed physics steps per simulated second
   velocity_iterations: 4       # Box2D solver iterations
   position_iterations: 2
   treat_unknown_as_solid: true # unknown cells and the outside of the image block robot and lidar
-robot:                         # Turtlebot3 waffle_pi
+robot:                         # Turtlebot3 waffle_pi: the one source of the robot's numbers
   length: 0.281                # m
   width: 0.306                 # m
   disc_footprint: false        # collide as the circumscribed disc instead of the box
+  mass: 1.8                    # kg, only matters when pushed by obstacles
+  footprint_radius: 0.21       # m, the disc planners and controllers keep clear (>= circumscribed 0.208)
   max_v: 0.26                  # m/s
   max_omega: 1.82              # rad/s
   max_accel_v: 2.5             # m/s^2
@@ -20,7 +26,12 @@ lidar:                         # LDS-01
   rate_hz: 5.0
   noise_stddev: 0.0            # m, Gaussian on every hit
   dropout: 0.0                 # probability a beam reads no return
+  mount_x: 0.0                 # m ahead of the robot centre
   use_broadphase: false        # true: every beam through b2World::RayCast (same ranges, slower)
+odometry:                      # drift of the simulated odometry (a random walk)
+  enabled: false
+  translation_stddev: 0.02     # m per sqrt(m travelled)
+  rotation_stddev: 0.02        # rad per sqrt(rad turned)
 obstacles:
   count: 0                     # moving obstacles
   shape: cylinder              # cylinder | box
@@ -35,8 +46,9 @@ mapping:
   clamp_min: 0.1192
   clamp_max: 0.971
   occupancy_threshold: 0.5
+  hit_extension: 0.0001        # m a hit endpoint is pushed along its beam (off the cell boundary)
 inflation:                     # Nav2 inflation layer
-  inscribed_radius: 0.21       # m (the footprint's circumscribed disc: conservative)
+  inscribed_radius: 0.21       # m, from robot.footprint_radius
   inflation_radius: 0.55       # m
   cost_scaling_factor: 3.0     # 1/m
   inflate_unknown: false
@@ -45,8 +57,12 @@ frontier:
   goal_search_radius_m: 1.5
   start_search_radius_m: 0.5
   max_wall_contact_fraction: 0.5
+planner:
+  cost_weight: 3.0             # A* step cost = length * (1 + w * cost / 252)
+  allow_unknown: false
+  unknown_cost: 252.0
 heuristic:
-  selector: fh                 # fh | fh-as-coded | nf | cfe | gdae
+  selector: fh                 # fh | fh-as-coded | nf | cfe | gdae | explore-lite | fh-path | gain | tour
   alpha: 1.6                   # D: where the slope begins (m)
   beta: 4.9                    # D: its steepness (m)
   gamma: 0.4                   # h = gamma*D + (1-gamma)*O
@@ -55,35 +71,85 @@ heuristic:
   gdae_l1_m: 5.0
   gdae_l2_m: 10.0
   gdae_kernel_cells: 14
-planner:
-  cost_weight: 3.0             # A* step cost = length * (1 + w * cost / 252)
-  allow_unknown: false
-  unknown_cost: 252.0
-controller:                    # Regulated Pure Pursuit
-  max_linear_vel: 0.26
-  max_angular_vel: 1.82
-  lookahead_time: 1.5
-  min_lookahead_dist: 0.3
-  max_lookahead_dist: 0.9
-  goal_tolerance: 0.25
-  rotate_to_heading_min_angle: 0.785
+  explore_lite_potential_scale: 3.0      # explore_lite: cost = 3.0 * distance * res - 1.0 * cells * res
+  explore_lite_gain_scale: 1.0
+  explore_lite_min_frontier_size_m: 0.75
+  gain_range_m: 3.5            # gain, tour: unknown area the lidar would see from a viewpoint
+  gain_rays: 360
+  gain_lambda: 0.25            # utility = gain * exp(-lambda * path distance), 1/m
+  tour_min_gain_m2: 0.25       # tour: viewpoints seeing less are not worth their own visit
+  tour_turn_cost_m_per_rad: 0.14  # metres one radian of turning from the heading costs
+  tour_exact_max: 12           # viewpoints solved exactly (Held-Karp); beyond: 2-opt + Or-opt
+  tour_max_viewpoints: 24      # the nearest this many (by path) make up the tour
+  tour_distance_reuse: 5       # selections a viewpoint-to-viewpoint distance is reused
+controller:                    # Regulated Pure Pursuit (Nav2's parameter names)
+  max_linear_vel: 0.26         # m/s, from robot.max_v
+  max_angular_vel: 1.82        # rad/s, from robot.max_omega
+  max_linear_accel: 2.5        # m/s^2, from robot.max_accel_v
+  max_angular_accel: 3.2       # rad/s^2, from robot.max_accel_omega
+  use_velocity_scaled_lookahead: true
+  lookahead_dist: 0.6          # m, when the look-ahead is not velocity-scaled
+  lookahead_time: 1.5          # s
+  min_lookahead_dist: 0.3      # m
+  max_lookahead_dist: 0.9      # m
+  use_rotate_to_heading: true
+  rotate_to_heading_min_angle: 0.785  # rad
+  rotate_to_heading_angular_vel: 1.8  # rad/s
+  regulated_linear_scaling_min_radius: 0.9  # m: slow down on arcs tighter than this
+  regulated_linear_scaling_min_speed: 0.05  # m/s
+  use_cost_regulated_linear_velocity_scaling: true
+  inscribed_radius: 0.21       # m, must equal inflation.inscribed_radius
+  inflation_cost_scaling_factor: 3.0  # 1/m, must equal inflation.cost_scaling_factor
+  cost_scaling_dist: 0.6       # m: slow down when an obstacle is closer than this
+  cost_scaling_gain: 1.0
+  approach_velocity_scaling_dist: 0.6  # m of remaining path where the approach slow-down starts
+  min_approach_linear_velocity: 0.05   # m/s
+  goal_tolerance: 0.25         # m
+  max_allowed_time_to_collision: 1.0   # s of forward simulation
+  collision:
+    robot_radius: 0.21         # m, from robot.footprint_radius
+    unknown_is_obstacle: false
+  scan_stop_distance: 0.1      # m beyond the footprint: lidar emergency stop
 td3_controller:                # --controller td3 (observation layout: from the weights file)
   goal_mode: carrot            # carrot (a point along the A* path) | frontier (the goal itself, the paper)
   lookahead: 1.2               # m along the path, carrot mode
   visible_carrot: true         # pull the carrot back until the robot can see it on the costmap
   min_lookahead: 0.5           # m
+  goal_tolerance: 0.25         # m, must equal controller.goal_tolerance
   rotate_to_heading_angle: 0.9 # rad: turn in place beyond this goal bearing (0: never)
   rotate_to_heading_omega: 1.5 # rad/s
+  action_period: 0.2           # s: one action per 5 Hz scan, as in training
   safety_filter: true          # veto commands whose arc enters the inscribed band
   safety_horizon_s: 0.6        # s of the arc checked
   safety_distance: 0.25        # m of the arc checked at most
-  safety_radius: 0.22          # m, the disc checked against the costmap (circumscribed 0.21 + 1 cm)
-  dynamic_shield: true         # track moving obstacles in the lidar; dodge a predicted contact
-  shield_horizon_s: 2.0        # s a command is held in the prediction
-  shield_margin: 0.05          # m beyond robot + obstacle radius that counts as contact
-  shield_reverse_steps: 0      # reverse speeds the shield may pick (0: forward only, as the policy)
-  tracker_max_blob_width: 0.5  # m: wider lidar segments are walls, not moving obstacles
-  tracker_min_speed: 0.06      # m/s: slower tracks count as static
+  collision:
+    robot_radius: 0.22         # m, robot.footprint_radius + 1 cm (see docs/design/td3.md)
+    unknown_is_obstacle: false
+  dynamic_shield:              # track moving obstacles in the lidar; dodge a predicted contact
+    enabled: true
+    horizon_s: 2.0             # s a command is held in the prediction
+    time_step: 0.1             # s between predicted poses
+    robot_radius: 0.21         # m, from robot.footprint_radius
+    margin: 0.05               # m beyond robot + obstacle radius that counts as contact
+    static_margin: 0.01        # m beyond the robot radius for any other lidar return
+    static_range: 1.5          # m: other returns farther than this are ignored
+    speed_steps: 4             # forward speeds in the command grid
+    reverse_steps: 0           # reverse speeds the shield may pick (0: forward only, as the policy)
+    omega_steps: 4             # turn rates: 2 * omega_steps + 1 values
+    tracker:
+      segment_gap: 0.15        # m between returns of one segment
+      max_blob_width: 0.5      # m: wider lidar segments are walls, not moving obstacles
+      min_blob_beams: 2
+      occlusion_step: 0.1      # m
+      gate: 0.3                # m between a prediction and a blob it may take
+      max_speed: 0.8           # m/s
+      velocity_window: 5       # scans in the least-squares velocity
+      min_speed: 0.06          # m/s: slower tracks count as static
+      min_age: 3               # scans before a velocity is trusted
+      max_missed: 2            # scans a track survives unseen
+      free_space_scans: 8      # scans searched for a beam through the track (0: off)
+      free_margin: 0.15        # m
+      min_radius: 0.1          # m
 loop:
   control_hz: 20.0
   map_update_period_s: 0.5
@@ -93,10 +159,14 @@ loop:
   min_goal_time_s: 3.0
   preemption_tabu_s: .inf      # a goal left for a better one never preempts again
   goal_match_radius_m: 1.0
+  goal_moved_m: 0.3            # replan when the goal point moves more than this
   replan_period_s: 5.0
   blacklist_radius_m: 0.6
+  progress_distance_m: 0.1     # m the remaining path must shrink to count as progress
   progress_timeout_s: 10.0
   max_recoveries: 2
   max_strikes: 2               # give-ups per goal; earlier ones are retried before the run ends
   termination_confirm_s: 3.0
   time_limit_s: 10800.0
+  timeline_period_s: 1.0       # s between timeline rows
+  trajectory_spacing_m: 0.05   # m between trajectory points

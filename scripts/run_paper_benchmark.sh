@@ -21,7 +21,8 @@ if [[ ! -x "$BUILD_DIR/fhdrl_bench" ]]; then
   cmake --build "$BUILD_DIR" --target fhdrl_bench -j "$JOBS"
 fi
 
-# The shipped TD3 actor (fh-td3) is looked up relative to the repository root.
+# From the repository root, so that trials.csv records the maps as data/maps/... (fhdrl_bench finds
+# the shipped TD3 actor for fh-td3 itself: $FHDRL_DATA_DIR, the source tree, or the install).
 cd "$ROOT"
 maps=data/maps/scenario1.yaml,data/maps/scenario2.yaml,data/maps/scenario3.yaml
 start=$(date +%s)
@@ -37,6 +38,7 @@ echo "table:   $OUT/table.md (and table.csv)"
 echo "figures: $OUT/figures/ (per map: distance_by_time, rate_by_distance, rate_by_time, paths)"
 echo "trials:  $OUT/trials.csv and $OUT/trials/<map>/<method>/seed_<n>/"
 printf 'wall time: %dm%02ds on %s jobs (%s cores)\n' $((elapsed / 60)) $((elapsed % 60)) "$JOBS" "$(nproc)"
+# Exit status as fhdrl_bench's: 0 all trials done, 1 bad input, 2 some trials failed, 3 internal error.
 if [[ $rc -eq 2 ]]; then
   echo "some trials failed: see the status and error columns of $OUT/trials.csv (rerun with --retry-failed)" >&2
 fi

@@ -44,7 +44,7 @@ for controller in td3 classical; do
 done
 
 # Among moving obstacles (the exploration config's defaults otherwise; the shield-off run adds one key).
-printf 'td3_controller:\n  dynamic_shield: false\n' > "$OUT/no_shield.yaml"
+printf 'td3_controller:\n  dynamic_shield:\n    enabled: false\n' > "$OUT/no_shield.yaml"
 [ -n "$EXPLORE_CONFIG" ] && { echo "td3_acceptance: EXPLORE_CONFIG is not combined with the shield-off runs" >&2; }
 for run in td3 td3_noshield classical; do
   for map in 1 2; do

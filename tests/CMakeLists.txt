@@ -8,6 +8,7 @@ set(FHDRL_TEST_EXTRA_LIBS_mapping fhdrl::io)
 set(FHDRL_TEST_EXTRA_LIBS_sim fhdrl::io)
 set(FHDRL_TEST_EXTRA_LIBS_planning fhdrl::io)
 set(FHDRL_TEST_EXTRA_LIBS_control fhdrl::io)
+set(FHDRL_TEST_EXTRA_LIBS_exploration yaml-cpp)
 
 # Path defaults compiled into every suite (tests/test_environment.cpp); the environment overrides them.
 set(FHDRL_TEST_PATHS
@@ -16,7 +17,7 @@ set(FHDRL_TEST_PATHS
   FHDRL_DEFAULT_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
   FHDRL_DEFAULT_BIN_DIR="${PROJECT_BINARY_DIR}")
 # One GoogleTest executable per module: tests/<module>/*.cpp -> fhdrl_<module>_tests.
-foreach(module core io frontier scoring mapping sim nn planning control viz exploration apps)
+foreach(module core io frontier scoring mapping sim nn planning control viz exploration learning benchmark apps)
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/*.cpp)
   if(NOT test_sources)
     continue()
@@ -37,12 +38,7 @@ foreach(module core io frontier scoring mapping sim nn planning control viz expl
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endforeach()
 if(TARGET fhdrl_apps_tests AND FHDRL_BUILD_APPS)
-  # app tests call the executables
-  file(GLOB FHDRL_APP_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)
-  foreach(app_source ${FHDRL_APP_SOURCES})
-    get_filename_component(app ${app_source} NAME_WE)
-    add_dependencies(fhdrl_apps_tests ${app})
-  endforeach()
+  add_dependencies(fhdrl_apps_tests ${FHDRL_APPS})  # app tests call the executables
 endif()
 
 # find_package(fhdrl) from an installed tree, exactly as a user's project would do it.
@@ -51,6 +47,8 @@ if(NOT FHDRL_SANITIZE)
     COMMAND ${CMAKE_COMMAND}
       -DFHDRL_BUILD_DIR=${PROJECT_BINARY_DIR}
       -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+      -DREADME=${PROJECT_SOURCE_DIR}/README.md
+      -DMAP=${PROJECT_SOURCE_DIR}/data/maps/scenario1.yaml
       -DWORK_DIR=${PROJECT_BINARY_DIR}/consumer_test
       -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
   set_tests_properties(consumer.find_package PROPERTIES LABELS slow TIMEOUT 600)

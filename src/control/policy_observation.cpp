@@ -1,5 +1,6 @@
 #include <fhdrl/control/policy_observation.hpp>
 #include <fhdrl/core/error.hpp>
+#include <fhdrl/core/text.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -20,12 +21,6 @@ constexpr const char* kGoalEncoding =
 constexpr const char* kActionScaling = "v=(a0+1)/2*max_v; omega=a1*max_omega; a=tanh outputs clipped to [-1,1]";
 constexpr const char* kActionScalingReverse =
     "v=a0*max_v if a0>=0 else a0*max_reverse_v; omega=a1*max_omega; a=tanh outputs clipped to [-1,1]";
-
-std::string number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 float clip_unit(float a) { return std::min(1.0f, std::max(-1.0f, a)); }
 
@@ -214,17 +209,17 @@ std::map<std::string, std::string> PolicyObservation::metadata(int beams) const 
       {kObsLayoutKey, config_.closing_rate ? kObsLayoutClosing : kObsLayout},
       {kObsSectorsKey, std::to_string(config_.sectors)},
       {kObsBeamsKey, std::to_string(beams)},
-      {kObsRangeMaxKey, number(config_.range_max)},
+      {kObsRangeMaxKey, format_general(config_.range_max)},
       {kObsRangeScalingKey, kRangeScaling},
-      {kObsGoalDistanceMaxKey, number(config_.goal_distance_max)},
+      {kObsGoalDistanceMaxKey, format_general(config_.goal_distance_max)},
       {kObsGoalEncodingKey, kGoalEncoding},
-      {kActionMaxVKey, number(config_.max_v)},
-      {kActionMaxOmegaKey, number(config_.max_omega)},
+      {kActionMaxVKey, format_general(config_.max_v)},
+      {kActionMaxOmegaKey, format_general(config_.max_omega)},
       {kActionScalingKey, config_.max_reverse_v > 0.0 ? kActionScalingReverse : kActionScaling},
       {kObsClosingRateKey, config_.closing_rate ? "1" : "0"},
   };
-  if (config_.closing_rate) m[kObsClosingScaleKey] = number(config_.closing_scale);
-  if (config_.max_reverse_v > 0.0) m[kActionMaxReverseVKey] = number(config_.max_reverse_v);
+  if (config_.closing_rate) m[kObsClosingScaleKey] = format_general(config_.closing_scale);
+  if (config_.max_reverse_v > 0.0) m[kActionMaxReverseVKey] = format_general(config_.max_reverse_v);
   return m;
 }
 

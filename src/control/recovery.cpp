@@ -3,8 +3,19 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace fhdrl {
+namespace {
+
+// Done once within `tolerance` of the target, Failed once past the timeout, empty while running.
+std::optional<RecoveryOutput::Status> end_status(double remaining, double tolerance, double elapsed, double timeout) {
+  if (remaining <= tolerance) return RecoveryOutput::Status::Done;
+  if (elapsed > timeout) return RecoveryOutput::Status::Failed;
+  return std::nullopt;
+}
+
+}  // namespace
 
 RecoveryBehavior::~RecoveryBehavior() = default;
 
@@ -41,12 +52,8 @@ RecoveryOutput Spin::update(const ControlInput& in) {
   RecoveryOutput out;
   const double sign = config_.angle > 0.0 ? 1.0 : -1.0;
   const double remaining = std::abs(config_.angle) - sign * turned_;
-  if (remaining <= config_.tolerance) {
-    out.status = RecoveryOutput::Status::Done;
-    return out;
-  }
-  if (in.time - start_time_ > config_.timeout_s) {
-    out.status = RecoveryOutput::Status::Failed;
+  if (const auto end = end_status(remaining, config_.tolerance, in.time - start_time_, config_.timeout_s)) {
+    out.status = *end;
     return out;
   }
   // Brake on a constant-deceleration profile so the turn stops at the target rather than past it.
@@ -81,12 +88,8 @@ RecoveryOutput BackUp::update(const ControlInput& in) {
   }
   RecoveryOutput out;
   const double remaining = config_.distance - (in.pose.position() - start_position_).norm();
-  if (remaining <= config_.tolerance) {
-    out.status = RecoveryOutput::Status::Done;
-    return out;
-  }
-  if (in.time - start_time_ > config_.timeout_s) {
-    out.status = RecoveryOutput::Status::Failed;
+  if (const auto end = end_status(remaining, config_.tolerance, in.time - start_time_, config_.timeout_s)) {
+    out.status = *end;
     return out;
   }
   const Twist reverse{-config_.speed, 0.0};

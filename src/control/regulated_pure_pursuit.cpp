@@ -78,9 +78,57 @@ double RegulatedPurePursuit::cost_regulated_speed(const Costmap& costmap, const 
   // Inverts Nav2's inflation decay cost = 252 * exp(-k (d - r_inscribed)) to recover the obstacle distance.
   const double distance = cost >= Costmap::kInscribed
                               ? config_.inscribed_radius
-                              : config_.inscribed_radius - std::log(cost / 252.0) / config_.inflation_cost_scaling_factor;
+                              : config_.inscribed_radius - std::log(cost / static_cast<double>(Costmap::kMaxInflated)) / config_.inflation_cost_scaling_factor;
   if (distance >= config_.cost_scaling_dist) return speed;
   return speed * config_.cost_scaling_gain * distance / config_.cost_scaling_dist;
+}
+
+Twist RegulatedPurePursuit::rotate_to_heading(double heading_error, const Twist& now, double dt) const {
+  const double dv = config_.max_linear_accel * dt;
+  const double dw = config_.max_angular_accel * dt;
+  // Brake so the spin ends near the hand-over angle instead of overshooting past the path.
+  const double excess = std::abs(heading_error) - config_.rotate_to_heading_min_angle;
+  const double w_target = std::copysign(
+      std::min(config_.rotate_to_heading_angular_vel, std::sqrt(2.0 * config_.max_angular_accel * excess)),
+      heading_error);
+  return {std::clamp(0.0, now.v - dv, now.v + dv), std::clamp(w_target, now.omega - dw, now.omega + dw)};
+}
+
+double RegulatedPurePursuit::regulated_speed(double curvature, const PathProjection& proj, const ControlInput& in) const {
+  const double v_max = config_.max_linear_vel;
+  double regulated = v_max;
+  if (std::abs(curvature) > 1e-9) {
+    const double radius = 1.0 / std::abs(curvature);
+    if (radius < config_.regulated_linear_scaling_min_radius)
+      regulated = std::min(regulated, v_max * radius / config_.regulated_linear_scaling_min_radius);
+  }
+  if (config_.use_cost_regulated_linear_velocity_scaling && in.costmap != nullptr)
+    regulated = std::min(regulated, cost_regulated_speed(*in.costmap, in.pose.position(), v_max));
+  double v_target = std::max(regulated, std::min(config_.regulated_linear_scaling_min_speed, v_max));
+
+  const std::size_t seg = std::min(proj.segment, path_.size() - 1);
+  const double along = seg + 1 < path_.size() ? arc_[seg] + proj.t * (arc_[seg + 1] - arc_[seg]) : arc_.back();
+  const double remaining = arc_.back() - along;
+  if (remaining < config_.approach_velocity_scaling_dist) {
+    const double approach = std::max(v_target * remaining / config_.approach_velocity_scaling_dist,
+                                     config_.min_approach_linear_velocity);
+    v_target = std::min(v_target, approach);
+  }
+  // Keep the arc's curvature when the turn rate saturates, by slowing down instead.
+  if (std::abs(curvature) * v_target > config_.max_angular_vel) v_target = config_.max_angular_vel / std::abs(curvature);
+  return v_target;
+}
+
+bool RegulatedPurePursuit::motion_blocked(const ControlInput& in, const Twist& cmd, double carrot_dist) const {
+  if (std::abs(cmd.v) <= 1e-9) return false;
+  if (in.costmap != nullptr) {
+    const double horizon = std::max(std::min(std::abs(cmd.v) * config_.max_allowed_time_to_collision, carrot_dist),
+                                    2.0 * std::abs(cmd.v) * in.dt);
+    if (checker_.trajectory_collides(*in.costmap, in.pose, cmd, config_.max_allowed_time_to_collision, horizon))
+      return true;
+  }
+  return in.scan != nullptr &&
+         scan_blocks_motion(*in.scan, cmd.v, config_.collision.robot_radius, config_.scan_stop_distance);
 }
 
 ControlOutput RegulatedPurePursuit::compute(const ControlInput& in) {
@@ -119,67 +167,24 @@ ControlOutput RegulatedPurePursuit::compute(const ControlInput& in) {
   const double carrot_dist2 = cx * cx + cy * cy;
   const double heading_error = std::atan2(cy, cx);
 
-  const double dv = config_.max_linear_accel * in.dt;
-  const double dw = config_.max_angular_accel * in.dt;
-  const double v_now = in.velocity.v;
-  const double w_now = in.velocity.omega;
-  double v = 0.0;
-  double w = 0.0;
-  if (config_.use_rotate_to_heading && std::abs(heading_error) > config_.rotate_to_heading_min_angle) {
-    rotating_ = true;
-    // Brake so the spin ends near the hand-over angle instead of overshooting past the path.
-    const double excess = std::abs(heading_error) - config_.rotate_to_heading_min_angle;
-    const double w_target = std::copysign(
-        std::min(config_.rotate_to_heading_angular_vel, std::sqrt(2.0 * config_.max_angular_accel * excess)),
-        heading_error);
-    v = std::clamp(0.0, v_now - dv, v_now + dv);
-    w = std::clamp(w_target, w_now - dw, w_now + dw);
+  Twist cmd;
+  rotating_ = config_.use_rotate_to_heading && std::abs(heading_error) > config_.rotate_to_heading_min_angle;
+  if (rotating_) {
+    cmd = rotate_to_heading(heading_error, in.velocity, in.dt);
   } else {
-    rotating_ = false;
     const double curvature = carrot_dist2 > 1e-12 ? 2.0 * cy / carrot_dist2 : 0.0;
-    const double v_max = config_.max_linear_vel;
-    double regulated = v_max;
-    if (std::abs(curvature) > 1e-9) {
-      const double radius = 1.0 / std::abs(curvature);
-      if (radius < config_.regulated_linear_scaling_min_radius)
-        regulated = std::min(regulated, v_max * radius / config_.regulated_linear_scaling_min_radius);
-    }
-    if (config_.use_cost_regulated_linear_velocity_scaling && in.costmap != nullptr)
-      regulated = std::min(regulated, cost_regulated_speed(*in.costmap, p, v_max));
-    double v_target = std::max(regulated, std::min(config_.regulated_linear_scaling_min_speed, v_max));
-
-    const std::size_t seg = std::min(proj.segment, path_.size() - 1);
-    const double along =
-        seg + 1 < path_.size() ? arc_[seg] + proj.t * (arc_[seg + 1] - arc_[seg]) : arc_.back();
-    const double remaining = arc_.back() - along;
-    if (remaining < config_.approach_velocity_scaling_dist) {
-      const double approach = std::max(v_target * remaining / config_.approach_velocity_scaling_dist,
-                                       config_.min_approach_linear_velocity);
-      v_target = std::min(v_target, approach);
-    }
-    // Keep the arc's curvature when the turn rate saturates, by slowing down instead.
-    if (std::abs(curvature) * v_target > config_.max_angular_vel) v_target = config_.max_angular_vel / std::abs(curvature);
-    v = std::clamp(v_target, v_now - dv, v_now + dv);
-    w = std::clamp(v * curvature, w_now - dw, w_now + dw);
+    const double dv = config_.max_linear_accel * in.dt;
+    const double dw = config_.max_angular_accel * in.dt;
+    cmd.v = std::clamp(regulated_speed(curvature, proj, in), in.velocity.v - dv, in.velocity.v + dv);
+    cmd.omega = std::clamp(cmd.v * curvature, in.velocity.omega - dw, in.velocity.omega + dw);
   }
-  v = std::clamp(v, -config_.max_linear_vel, config_.max_linear_vel);
-  w = std::clamp(w, -config_.max_angular_vel, config_.max_angular_vel);
-
-  if (std::abs(v) > 1e-9) {
-    bool blocked = false;
-    if (in.costmap != nullptr) {
-      const double horizon = std::max(std::min(std::abs(v) * config_.max_allowed_time_to_collision, std::sqrt(carrot_dist2)),
-                                      2.0 * std::abs(v) * in.dt);
-      blocked = checker_.trajectory_collides(*in.costmap, in.pose, {v, w}, config_.max_allowed_time_to_collision, horizon);
-    }
-    if (!blocked && in.scan != nullptr)
-      blocked = scan_blocks_motion(*in.scan, v, config_.collision.robot_radius, config_.scan_stop_distance);
-    if (blocked) {
-      out.status = ControlOutput::Status::Blocked;  // an emergency stop, not rate-limited
-      return out;
-    }
+  cmd.v = std::clamp(cmd.v, -config_.max_linear_vel, config_.max_linear_vel);
+  cmd.omega = std::clamp(cmd.omega, -config_.max_angular_vel, config_.max_angular_vel);
+  if (motion_blocked(in, cmd, std::sqrt(carrot_dist2))) {
+    out.status = ControlOutput::Status::Blocked;  // an emergency stop, not rate-limited
+    return out;
   }
-  out.command = {v, w};
+  out.command = cmd;
   out.status = ControlOutput::Status::Running;
   return out;
 }

@@ -35,6 +35,10 @@ Td3ControllerConfig::GoalMode parse_goal_mode(const std::string& name, const std
   throw ParameterError(field, "unknown goal mode '" + name + "'; valid: carrot, frontier");
 }
 
+const char* to_string(Td3ControllerConfig::GoalMode mode) {
+  return mode == Td3ControllerConfig::GoalMode::Frontier ? "frontier" : "carrot";
+}
+
 namespace {
 
 const Td3ControllerConfig& validated(const Td3ControllerConfig& c) {

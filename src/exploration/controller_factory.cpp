@@ -1,6 +1,7 @@
 #include <fhdrl/control/regulated_pure_pursuit.hpp>
 #include <fhdrl/control/td3_controller.hpp>
 #include <fhdrl/core/error.hpp>
+#include <fhdrl/core/text.hpp>
 #include <fhdrl/exploration/controller_factory.hpp>
 
 #include <cstdlib>
@@ -35,20 +36,28 @@ std::string resolve_td3_weights(const std::string& weights) {
 
 }  // namespace
 
-std::unique_ptr<Controller> make_controller(const std::string& name, const ExplorationConfig& config,
+const char* to_string(ControllerKind kind) { return kind == ControllerKind::Td3 ? "td3" : "classical"; }
+
+ControllerKind parse_controller_kind(const std::string& name, const std::string& field) {
+  if (name == "classical") return ControllerKind::Classical;
+  if (name == "td3") return ControllerKind::Td3;
+  throw ParameterError(field, "unknown controller '" + name + "'; valid: " + join(controller_names(), ", "));
+}
+
+std::unique_ptr<Controller> make_controller(ControllerKind kind, const ExplorationConfig& config,
                                             const std::string& weights) {
-  if (name == "classical") {
+  if (kind == ControllerKind::Classical) {
     if (!weights.empty()) throw ParameterError("--weights", "only applies to --controller td3");
     return std::make_unique<RegulatedPurePursuit>(config.controller);
   }
-  if (name == "td3") {
-    Td3ControllerConfig td3 = config.td3;
-    td3.goal_tolerance = config.controller.goal_tolerance;
-    return Td3Controller::from_file(resolve_td3_weights(weights), td3);
-  }
-  std::string names;
-  for (const auto& n : controller_names()) names += (names.empty() ? "" : ", ") + n;
-  throw ParameterError("controller", "unknown controller '" + name + "'; valid: " + names);
+  Td3ControllerConfig td3 = config.td3;
+  td3.goal_tolerance = config.controller.goal_tolerance;
+  return Td3Controller::from_file(resolve_td3_weights(weights), td3);
+}
+
+std::unique_ptr<Controller> make_controller(const std::string& name, const ExplorationConfig& config,
+                                            const std::string& weights) {
+  return make_controller(parse_controller_kind(name), config, weights);
 }
 
 }  // namespace fhdrl

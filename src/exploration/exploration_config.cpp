@@ -1,7 +1,8 @@
 #include <fhdrl/core/error.hpp>
+#include <fhdrl/core/text.hpp>
 #include <fhdrl/exploration/exploration_config.hpp>
 
-#include "exploration/yaml_sections.hpp"
+#include "io/yaml_sections.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -34,6 +35,67 @@ void LoopConfig::validate() const {
   non_negative(trajectory_spacing_m, "loop.trajectory_spacing_m");
 }
 
+void ExplorationConfig::derive_from_robot() {
+  const RobotDescription& r = sim.robot;
+  inflation.inscribed_radius = r.footprint_radius;
+  controller.inscribed_radius = inflation.inscribed_radius;
+  controller.inflation_cost_scaling_factor = inflation.cost_scaling_factor;
+  controller.collision.robot_radius = r.footprint_radius;
+  controller.max_linear_vel = r.max_v;
+  controller.max_angular_vel = r.max_omega;
+  controller.max_linear_accel = r.max_accel_v;
+  controller.max_angular_accel = r.max_accel_omega;
+  td3.collision.robot_radius = r.footprint_radius + kTd3SafetyRadiusMargin;
+  td3.dynamic_shield.robot_radius = r.footprint_radius;
+  td3.goal_tolerance = controller.goal_tolerance;
+}
+
+namespace {
+
+void require_equal(double a, const char* field_a, double b, const char* field_b) {
+  if (a != b)
+    throw ParameterError(field_a, "must equal " + std::string(field_b) + " (" + format_general(b) + "), got " +
+                                      format_general(a));
+}
+
+void require_at_least(double a, const char* field_a, double b, const char* field_b) {
+  if (!(a >= b))
+    throw ParameterError(field_a, "must be >= " + std::string(field_b) + " (" + format_general(b) + "), got " +
+                                      format_general(a));
+}
+
+void require_at_most(double a, const char* field_a, double b, const char* field_b) {
+  if (!(a <= b))
+    throw ParameterError(field_a, "must be <= " + std::string(field_b) + " (" + format_general(b) + "), got " +
+                                      format_general(a));
+}
+
+// The parts that restate the robot or each other must agree with it.
+void validate_agreement(const ExplorationConfig& c) {
+  const RobotDescription& r = c.sim.robot;
+  require_equal(c.controller.inscribed_radius, "controller.inscribed_radius", c.inflation.inscribed_radius,
+                "inflation.inscribed_radius");
+  require_equal(c.controller.inflation_cost_scaling_factor, "controller.inflation_cost_scaling_factor",
+                c.inflation.cost_scaling_factor, "inflation.cost_scaling_factor");
+  require_equal(c.td3.goal_tolerance, "td3_controller.goal_tolerance", c.controller.goal_tolerance,
+                "controller.goal_tolerance");
+  require_at_least(c.inflation.inscribed_radius, "inflation.inscribed_radius", r.footprint_radius,
+                   "robot.footprint_radius");
+  require_at_least(c.controller.collision.robot_radius, "controller.collision.robot_radius", r.footprint_radius,
+                   "robot.footprint_radius");
+  require_at_least(c.td3.collision.robot_radius, "td3_controller.collision.robot_radius", r.footprint_radius,
+                   "robot.footprint_radius");
+  require_at_least(c.td3.dynamic_shield.robot_radius, "td3_controller.dynamic_shield.robot_radius",
+                   r.footprint_radius, "robot.footprint_radius");
+  require_at_most(c.controller.max_linear_vel, "controller.max_linear_vel", r.max_v, "robot.max_v");
+  require_at_most(c.controller.max_angular_vel, "controller.max_angular_vel", r.max_omega, "robot.max_omega");
+  require_at_most(c.controller.max_linear_accel, "controller.max_linear_accel", r.max_accel_v, "robot.max_accel_v");
+  require_at_most(c.controller.max_angular_accel, "controller.max_angular_accel", r.max_accel_omega,
+                  "robot.max_accel_omega");
+}
+
+}  // namespace
+
 void ExplorationConfig::validate() const {
   sim.validate();
   mapping.validate();
@@ -49,109 +111,242 @@ void ExplorationConfig::validate() const {
           "a divisor of sim.physics_hz (" + std::to_string(sim.physics_hz) + ")", loop.control_hz);
   if (mapper != "logodds" && mapper != "octomap")
     throw ParameterError("mapping.backend", "must be logodds or octomap, got " + mapper);
+  validate_agreement(*this);
 }
 
 namespace {
 
-// One table of YAML keys per section: adding a field means adding one line here.
-using yaml_sections::Section;
-using yaml_sections::set;
+using yaml_sections::FieldTable;
 
-std::map<std::string, Section> sections(ExplorationConfig& c) {
-  std::map<std::string, Section> s;
-  s["sim"] = {{"physics_hz", set(c.sim.physics_hz)},
-              {"velocity_iterations", set(c.sim.velocity_iterations)},
-              {"position_iterations", set(c.sim.position_iterations)},
-              {"treat_unknown_as_solid", set(c.sim.treat_unknown_as_solid)}};
-  s["robot"] = {{"length", set(c.sim.robot.length)},           {"width", set(c.sim.robot.width)},
-                {"disc_footprint", set(c.sim.robot.disc_footprint)}, {"max_v", set(c.sim.robot.max_v)},
-                {"max_omega", set(c.sim.robot.max_omega)},     {"max_accel_v", set(c.sim.robot.max_accel_v)},
-                {"max_accel_omega", set(c.sim.robot.max_accel_omega)}};
-  s["lidar"] = {{"beams", set(c.sim.lidar.beams)},           {"range_min", set(c.sim.lidar.range_min)},
-                {"range_max", set(c.sim.lidar.range_max)},   {"rate_hz", set(c.sim.lidar.rate_hz)},
-                {"noise_stddev", set(c.sim.lidar.noise_stddev)}, {"dropout", set(c.sim.lidar.dropout)},
-                {"use_broadphase", set(c.sim.lidar.use_broadphase)}};
-  s["obstacles"] = {{"count", set(c.sim.obstacles.count)},
-                    {"size", set(c.sim.obstacles.size)},
-                    {"speed", set(c.sim.obstacles.speed)},
-                    {"min_start_distance", set(c.sim.obstacles.min_start_distance)},
-                    {"shape", [&c](const YAML::Node& n) {
-                       const auto v = n.as<std::string>();
-                       if (v != "box" && v != "cylinder") throw ParameterError("obstacles.shape", "must be box or cylinder, got " + v);
-                       c.sim.obstacles.shape = v == "box" ? DynamicObstaclesConfig::Shape::Box : DynamicObstaclesConfig::Shape::Cylinder;
-                     }},
-                    {"motion", [&c](const YAML::Node& n) {
-                       const auto v = n.as<std::string>();
-                       if (v != "patrol" && v != "bounce") throw ParameterError("obstacles.motion", "must be patrol or bounce, got " + v);
-                       c.sim.obstacles.motion = v == "patrol" ? DynamicObstaclesConfig::Motion::Patrol : DynamicObstaclesConfig::Motion::Bounce;
-                     }}};
-  s["mapping"] = {{"backend", set(c.mapper)},
-                  {"prob_hit", set(c.mapping.prob_hit)},
-                  {"prob_miss", set(c.mapping.prob_miss)},
-                  {"clamp_min", set(c.mapping.clamp_min)},
-                  {"clamp_max", set(c.mapping.clamp_max)},
-                  {"occupancy_threshold", set(c.mapping.occupancy_threshold)}};
-  s["inflation"] = {{"inscribed_radius", set(c.inflation.inscribed_radius)},
-                    {"inflation_radius", set(c.inflation.inflation_radius)},
-                    {"cost_scaling_factor", set(c.inflation.cost_scaling_factor)},
-                    {"inflate_unknown", set(c.inflation.inflate_unknown)}};
-  s["frontier"] = {{"min_size_m", set(c.frontier.min_size_m)},
-                   {"goal_search_radius_m", set(c.frontier.goal_search_radius_m)},
-                   {"start_search_radius_m", set(c.frontier.start_search_radius_m)},
-                   {"max_wall_contact_fraction", set(c.frontier.max_wall_contact_fraction)}};
-  s["heuristic"] = {{"selector", set(c.selector)},
-                    {"alpha", set(c.heuristic.alpha)},
-                    {"beta", set(c.heuristic.beta)},
-                    {"gamma", set(c.heuristic.gamma)},
-                    {"cfe_lambda", set(c.heuristic.cfe_lambda)},
-                    {"cfe_sensor_range_m", set(c.heuristic.cfe_sensor_range_m)},
-                    {"gdae_l1_m", set(c.heuristic.gdae_l1_m)},
-                    {"gdae_l2_m", set(c.heuristic.gdae_l2_m)},
-                    {"gdae_kernel_cells", set(c.heuristic.gdae_kernel_cells)}};
-  s["planner"] = {{"cost_weight", set(c.planner.cost_weight)},
-                  {"allow_unknown", set(c.planner.allow_unknown)},
-                  {"unknown_cost", set(c.planner.unknown_cost)}};
-  s["controller"] = {{"max_linear_vel", set(c.controller.max_linear_vel)},
-                     {"max_angular_vel", set(c.controller.max_angular_vel)},
-                     {"lookahead_time", set(c.controller.lookahead_time)},
-                     {"min_lookahead_dist", set(c.controller.min_lookahead_dist)},
-                     {"max_lookahead_dist", set(c.controller.max_lookahead_dist)},
-                     {"goal_tolerance", set(c.controller.goal_tolerance)},
-                     {"rotate_to_heading_min_angle", set(c.controller.rotate_to_heading_min_angle)}};
-  s["td3_controller"] = {{"goal_mode", [&c](const YAML::Node& n) {
-                            c.td3.goal_mode = parse_goal_mode(n.as<std::string>(), "td3_controller.goal_mode");
-                          }},
-                         {"lookahead", set(c.td3.lookahead)},
-                         {"visible_carrot", set(c.td3.visible_carrot)},
-                         {"min_lookahead", set(c.td3.min_lookahead)},
-                         {"rotate_to_heading_angle", set(c.td3.rotate_to_heading_angle)},
-                         {"rotate_to_heading_omega", set(c.td3.rotate_to_heading_omega)},
-                         {"safety_filter", set(c.td3.safety_filter)},
-                         {"safety_horizon_s", set(c.td3.safety_horizon_s)},
-                         {"safety_distance", set(c.td3.safety_distance)},
-                         {"safety_radius", set(c.td3.collision.robot_radius)},
-                         {"dynamic_shield", set(c.td3.dynamic_shield.enabled)},
-                         {"shield_horizon_s", set(c.td3.dynamic_shield.horizon_s)},
-                         {"shield_margin", set(c.td3.dynamic_shield.margin)},
-                         {"shield_reverse_steps", set(c.td3.dynamic_shield.reverse_steps)},
-                         {"tracker_max_blob_width", set(c.td3.dynamic_shield.tracker.max_blob_width)},
-                         {"tracker_min_speed", set(c.td3.dynamic_shield.tracker.min_speed)}};
-  s["loop"] = {{"control_hz", set(c.loop.control_hz)},
-               {"map_update_period_s", set(c.loop.map_update_period_s)},
-               {"reselect_period_s", set(c.loop.reselect_period_s)},
-               {"hysteresis", set(c.loop.hysteresis)},
-               {"hysteresis_abs", set(c.loop.hysteresis_abs)},
-               {"min_goal_time_s", set(c.loop.min_goal_time_s)},
-               {"preemption_tabu_s", set(c.loop.preemption_tabu_s)},
-               {"goal_match_radius_m", set(c.loop.goal_match_radius_m)},
-               {"replan_period_s", set(c.loop.replan_period_s)},
-               {"blacklist_radius_m", set(c.loop.blacklist_radius_m)},
-               {"progress_timeout_s", set(c.loop.progress_timeout_s)},
-               {"max_recoveries", set(c.loop.max_recoveries)},
-               {"max_strikes", set(c.loop.max_strikes)},
-               {"termination_confirm_s", set(c.loop.termination_confirm_s)},
-               {"time_limit_s", set(c.loop.time_limit_s)}};
-  return s;
+// Every field under the YAML key of its own name; a nested struct is a nested section. Adding a
+// field means adding one line here, and the shipped-config test then asks for it in the YAMLs.
+void add_sim_fields(FieldTable& t, SimConfig& sim) {
+  t.add("sim", "physics_hz", sim.physics_hz);
+  t.add("sim", "velocity_iterations", sim.velocity_iterations);
+  t.add("sim", "position_iterations", sim.position_iterations);
+  t.add("sim", "treat_unknown_as_solid", sim.treat_unknown_as_solid);
+  RobotDescription& r = sim.robot;
+  t.add("robot", "length", r.length);
+  t.add("robot", "width", r.width);
+  t.add("robot", "disc_footprint", r.disc_footprint);
+  t.add("robot", "mass", r.mass);
+  t.add("robot", "footprint_radius", r.footprint_radius);
+  t.add("robot", "max_v", r.max_v);
+  t.add("robot", "max_omega", r.max_omega);
+  t.add("robot", "max_accel_v", r.max_accel_v);
+  t.add("robot", "max_accel_omega", r.max_accel_omega);
+  LidarConfig& l = sim.lidar;
+  t.add("lidar", "beams", l.beams);
+  t.add("lidar", "range_min", l.range_min);
+  t.add("lidar", "range_max", l.range_max);
+  t.add("lidar", "rate_hz", l.rate_hz);
+  t.add("lidar", "noise_stddev", l.noise_stddev);
+  t.add("lidar", "dropout", l.dropout);
+  t.add("lidar", "mount_x", l.mount_x);
+  t.add("lidar", "use_broadphase", l.use_broadphase);
+  t.add("odometry", "enabled", sim.odometry.enabled);
+  t.add("odometry", "translation_stddev", sim.odometry.translation_stddev);
+  t.add("odometry", "rotation_stddev", sim.odometry.rotation_stddev);
+}
+
+void add_obstacle_fields(FieldTable& t, DynamicObstaclesConfig& o) {
+  using Shape = DynamicObstaclesConfig::Shape;
+  using Motion = DynamicObstaclesConfig::Motion;
+  t.add("obstacles", "count", o.count);
+  t.add_custom("obstacles", "shape", [&o](const YAML::Node& n) {
+        const auto v = n.as<std::string>();
+        if (v != "box" && v != "cylinder") throw ParameterError("obstacles.shape", "must be box or cylinder, got " + v);
+        o.shape = v == "box" ? Shape::Box : Shape::Cylinder;
+      }, [&o] { return std::string(o.shape == Shape::Box ? "box" : "cylinder"); });
+  t.add("obstacles", "size", o.size);
+  t.add("obstacles", "speed", o.speed);
+  t.add_custom("obstacles", "motion", [&o](const YAML::Node& n) {
+        const auto v = n.as<std::string>();
+        if (v != "patrol" && v != "bounce") throw ParameterError("obstacles.motion", "must be patrol or bounce, got " + v);
+        o.motion = v == "patrol" ? Motion::Patrol : Motion::Bounce;
+      }, [&o] { return std::string(o.motion == Motion::Patrol ? "patrol" : "bounce"); });
+  t.add("obstacles", "min_start_distance", o.min_start_distance);
+}
+
+void add_map_fields(FieldTable& t, ExplorationConfig& c) {
+  t.add("mapping", "backend", c.mapper);
+  t.add("mapping", "prob_hit", c.mapping.prob_hit);
+  t.add("mapping", "prob_miss", c.mapping.prob_miss);
+  t.add("mapping", "clamp_min", c.mapping.clamp_min);
+  t.add("mapping", "clamp_max", c.mapping.clamp_max);
+  t.add("mapping", "occupancy_threshold", c.mapping.occupancy_threshold);
+  t.add("mapping", "hit_extension", c.mapping.hit_extension);
+  t.add("inflation", "inscribed_radius", c.inflation.inscribed_radius);
+  t.add("inflation", "inflation_radius", c.inflation.inflation_radius);
+  t.add("inflation", "cost_scaling_factor", c.inflation.cost_scaling_factor);
+  t.add("inflation", "inflate_unknown", c.inflation.inflate_unknown);
+  t.add("frontier", "min_size_m", c.frontier.min_size_m);
+  t.add("frontier", "goal_search_radius_m", c.frontier.goal_search_radius_m);
+  t.add("frontier", "start_search_radius_m", c.frontier.start_search_radius_m);
+  t.add("frontier", "max_wall_contact_fraction", c.frontier.max_wall_contact_fraction);
+  t.add("planner", "cost_weight", c.planner.cost_weight);
+  t.add("planner", "allow_unknown", c.planner.allow_unknown);
+  t.add("planner", "unknown_cost", c.planner.unknown_cost);
+}
+
+void add_heuristic_fields(FieldTable& t, ExplorationConfig& c) {
+  t.add("heuristic", "selector", c.selector);
+  t.add("heuristic", "alpha", c.heuristic.alpha);
+  t.add("heuristic", "beta", c.heuristic.beta);
+  t.add("heuristic", "gamma", c.heuristic.gamma);
+  t.add("heuristic", "cfe_lambda", c.heuristic.cfe_lambda);
+  t.add("heuristic", "cfe_sensor_range_m", c.heuristic.cfe_sensor_range_m);
+  t.add("heuristic", "gdae_l1_m", c.heuristic.gdae_l1_m);
+  t.add("heuristic", "gdae_l2_m", c.heuristic.gdae_l2_m);
+  t.add("heuristic", "gdae_kernel_cells", c.heuristic.gdae_kernel_cells);
+  t.add("heuristic", "explore_lite_potential_scale", c.heuristic.explore_lite_potential_scale);
+  t.add("heuristic", "explore_lite_gain_scale", c.heuristic.explore_lite_gain_scale);
+  t.add("heuristic", "explore_lite_min_frontier_size_m", c.heuristic.explore_lite_min_frontier_size_m);
+  t.add("heuristic", "gain_range_m", c.heuristic.gain_range_m);
+  t.add("heuristic", "gain_rays", c.heuristic.gain_rays);
+  t.add("heuristic", "gain_lambda", c.heuristic.gain_lambda);
+  t.add("heuristic", "tour_min_gain_m2", c.heuristic.tour_min_gain_m2);
+  t.add("heuristic", "tour_turn_cost_m_per_rad", c.heuristic.tour_turn_cost_m_per_rad);
+  t.add("heuristic", "tour_exact_max", c.heuristic.tour_exact_max);
+  t.add("heuristic", "tour_max_viewpoints", c.heuristic.tour_max_viewpoints);
+  t.add("heuristic", "tour_distance_reuse", c.heuristic.tour_distance_reuse);
+}
+
+void add_collision_fields(FieldTable& t, const std::string& section, CollisionCheckConfig& c) {
+  t.add(section, "robot_radius", c.robot_radius);
+  t.add(section, "unknown_is_obstacle", c.unknown_is_obstacle);
+}
+
+void add_controller_fields(FieldTable& t, RppConfig& r) {
+  const std::string s = "controller";
+  t.add(s, "max_linear_vel", r.max_linear_vel);
+  t.add(s, "max_angular_vel", r.max_angular_vel);
+  t.add(s, "max_linear_accel", r.max_linear_accel);
+  t.add(s, "max_angular_accel", r.max_angular_accel);
+  t.add(s, "use_velocity_scaled_lookahead", r.use_velocity_scaled_lookahead);
+  t.add(s, "lookahead_dist", r.lookahead_dist);
+  t.add(s, "lookahead_time", r.lookahead_time);
+  t.add(s, "min_lookahead_dist", r.min_lookahead_dist);
+  t.add(s, "max_lookahead_dist", r.max_lookahead_dist);
+  t.add(s, "use_rotate_to_heading", r.use_rotate_to_heading);
+  t.add(s, "rotate_to_heading_min_angle", r.rotate_to_heading_min_angle);
+  t.add(s, "rotate_to_heading_angular_vel", r.rotate_to_heading_angular_vel);
+  t.add(s, "regulated_linear_scaling_min_radius", r.regulated_linear_scaling_min_radius);
+  t.add(s, "regulated_linear_scaling_min_speed", r.regulated_linear_scaling_min_speed);
+  t.add(s, "use_cost_regulated_linear_velocity_scaling", r.use_cost_regulated_linear_velocity_scaling);
+  t.add(s, "inscribed_radius", r.inscribed_radius);
+  t.add(s, "inflation_cost_scaling_factor", r.inflation_cost_scaling_factor);
+  t.add(s, "cost_scaling_dist", r.cost_scaling_dist);
+  t.add(s, "cost_scaling_gain", r.cost_scaling_gain);
+  t.add(s, "approach_velocity_scaling_dist", r.approach_velocity_scaling_dist);
+  t.add(s, "min_approach_linear_velocity", r.min_approach_linear_velocity);
+  t.add(s, "goal_tolerance", r.goal_tolerance);
+  t.add(s, "max_allowed_time_to_collision", r.max_allowed_time_to_collision);
+  add_collision_fields(t, s + ".collision", r.collision);
+  t.add(s, "scan_stop_distance", r.scan_stop_distance);
+}
+
+void add_shield_fields(FieldTable& t, DynamicShieldConfig& d) {
+  const std::string s = "td3_controller.dynamic_shield";
+  t.add(s, "enabled", d.enabled);
+  t.add(s, "horizon_s", d.horizon_s);
+  t.add(s, "time_step", d.time_step);
+  t.add(s, "robot_radius", d.robot_radius);
+  t.add(s, "margin", d.margin);
+  t.add(s, "static_margin", d.static_margin);
+  t.add(s, "static_range", d.static_range);
+  t.add(s, "speed_steps", d.speed_steps);
+  t.add(s, "reverse_steps", d.reverse_steps);
+  t.add(s, "omega_steps", d.omega_steps);
+  MovingObstacleTrackerConfig& k = d.tracker;
+  const std::string tk = s + ".tracker";
+  t.add(tk, "segment_gap", k.segment_gap);
+  t.add(tk, "max_blob_width", k.max_blob_width);
+  t.add(tk, "min_blob_beams", k.min_blob_beams);
+  t.add(tk, "occlusion_step", k.occlusion_step);
+  t.add(tk, "gate", k.gate);
+  t.add(tk, "max_speed", k.max_speed);
+  t.add(tk, "velocity_window", k.velocity_window);
+  t.add(tk, "min_speed", k.min_speed);
+  t.add(tk, "min_age", k.min_age);
+  t.add(tk, "max_missed", k.max_missed);
+  t.add(tk, "free_space_scans", k.free_space_scans);
+  t.add(tk, "free_margin", k.free_margin);
+  t.add(tk, "min_radius", k.min_radius);
+}
+
+// The observation is not here: it is read from the weights file the controller loads.
+void add_td3_fields(FieldTable& t, Td3ControllerConfig& d) {
+  const std::string s = "td3_controller";
+  t.add_custom(s, "goal_mode", [&d](const YAML::Node& n) {
+        d.goal_mode = parse_goal_mode(n.as<std::string>(), "td3_controller.goal_mode");
+      }, [&d] { return std::string(to_string(d.goal_mode)); });
+  t.add(s, "lookahead", d.lookahead);
+  t.add(s, "visible_carrot", d.visible_carrot);
+  t.add(s, "min_lookahead", d.min_lookahead);
+  t.add(s, "goal_tolerance", d.goal_tolerance);
+  t.add(s, "rotate_to_heading_angle", d.rotate_to_heading_angle);
+  t.add(s, "rotate_to_heading_omega", d.rotate_to_heading_omega);
+  t.add(s, "action_period", d.action_period);
+  t.add(s, "safety_filter", d.safety_filter);
+  t.add(s, "safety_horizon_s", d.safety_horizon_s);
+  t.add(s, "safety_distance", d.safety_distance);
+  add_collision_fields(t, s + ".collision", d.collision);
+  add_shield_fields(t, d.dynamic_shield);
+}
+
+void add_loop_fields(FieldTable& t, LoopConfig& l) {
+  t.add("loop", "control_hz", l.control_hz);
+  t.add("loop", "map_update_period_s", l.map_update_period_s);
+  t.add("loop", "reselect_period_s", l.reselect_period_s);
+  t.add("loop", "hysteresis", l.hysteresis);
+  t.add("loop", "hysteresis_abs", l.hysteresis_abs);
+  t.add("loop", "min_goal_time_s", l.min_goal_time_s);
+  t.add("loop", "preemption_tabu_s", l.preemption_tabu_s);
+  t.add("loop", "goal_match_radius_m", l.goal_match_radius_m);
+  t.add("loop", "goal_moved_m", l.goal_moved_m);
+  t.add("loop", "replan_period_s", l.replan_period_s);
+  t.add("loop", "blacklist_radius_m", l.blacklist_radius_m);
+  t.add("loop", "progress_distance_m", l.progress_distance_m);
+  t.add("loop", "progress_timeout_s", l.progress_timeout_s);
+  t.add("loop", "max_recoveries", l.max_recoveries);
+  t.add("loop", "max_strikes", l.max_strikes);
+  t.add("loop", "termination_confirm_s", l.termination_confirm_s);
+  t.add("loop", "time_limit_s", l.time_limit_s);
+  t.add("loop", "timeline_period_s", l.timeline_period_s);
+  t.add("loop", "trajectory_spacing_m", l.trajectory_spacing_m);
+}
+
+FieldTable field_table(ExplorationConfig& c) {
+  FieldTable t;
+  add_sim_fields(t, c.sim);
+  add_obstacle_fields(t, c.sim.obstacles);
+  add_map_fields(t, c);
+  add_heuristic_fields(t, c);
+  add_controller_fields(t, c.controller);
+  add_td3_fields(t, c.td3);
+  add_loop_fields(t, c.loop);
+  return t;
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> exploration_config_fields(const ExplorationConfig& config) {
+  ExplorationConfig copy = config;
+  return field_table(copy).values();
+}
+
+ExplorationConfig read_exploration_keys(const std::string& yaml_path, const ExplorationConfig& base) {
+  const YAML::Node root = yaml_sections::load_file(yaml_path, "config file");
+  ExplorationConfig config = base;
+  if (!root.IsNull()) yaml_sections::apply(root, field_table(config).sections(), yaml_path);
+  return config;
+}
+
+namespace {
+
+bool states(const YAML::Node& root, const char* section, const char* key) {
+  return root[section] && root[section].IsMap() && root[section][key];
 }
 
 }  // namespace
@@ -160,7 +355,22 @@ ExplorationConfig load_exploration_config(const std::string& yaml_path, const Ex
   const YAML::Node root = yaml_sections::load_file(yaml_path, "config file");
   ExplorationConfig config = base;
   if (root.IsNull()) return config;
-  yaml_sections::apply(root, sections(config), yaml_path);
+  if (!root.IsMap()) throw FormatError(yaml_path, "expected a mapping of sections at the top level");
+  // The robot first: what it implies (radii, limits) becomes the default the other sections override.
+  YAML::Node rest = YAML::Clone(root);
+  if (root["robot"]) {
+    YAML::Node robot_only(YAML::NodeType::Map);
+    robot_only["robot"] = root["robot"];
+    rest.remove("robot");
+    yaml_sections::apply(robot_only, field_table(config).sections(), yaml_path);
+    config.derive_from_robot();
+  }
+  yaml_sections::apply(rest, field_table(config).sections(), yaml_path);
+  // Copies follow their source unless the file states them (then they must agree, see validate).
+  if (!states(root, "controller", "inscribed_radius")) config.controller.inscribed_radius = config.inflation.inscribed_radius;
+  if (!states(root, "controller", "inflation_cost_scaling_factor"))
+    config.controller.inflation_cost_scaling_factor = config.inflation.cost_scaling_factor;
+  if (!states(root, "td3_controller", "goal_tolerance")) config.td3.goal_tolerance = config.controller.goal_tolerance;
   try {
     config.validate();
   } catch (const ParameterError& e) {

@@ -175,7 +175,7 @@ struct ExplorationTrial::Impl {
     }
   }
 
-  void finish(bool completed, const char* reason) {
+  void finish(bool completed, EndReason reason) {
     done = true;
     command = {};
     result.completed = completed;
@@ -272,7 +272,7 @@ struct ExplorationTrial::Impl {
         return;
       }
       if (no_frontier_since < 0.0) no_frontier_since = t;
-      if (t - no_frontier_since >= config.loop.termination_confirm_s) finish(true, "no_frontiers");
+      if (t - no_frontier_since >= config.loop.termination_confirm_s) finish(true, EndReason::NoFrontiers);
       return;
     }
     no_frontier_since = -1.0;
@@ -396,7 +396,7 @@ struct ExplorationTrial::Impl {
     }
     control(t);
     if (t + 1e-9 >= config.loop.time_limit_s) {
-      finish(false, "time_limit");
+      finish(false, EndReason::TimeLimit);
       return false;
     }
     return true;
@@ -433,6 +433,15 @@ std::optional<Vec2> ExplorationTrial::goal() const {
 const Path& ExplorationTrial::plan() const { return impl_->plan; }
 std::vector<Pose2> ExplorationTrial::dynamic_obstacles() const { return impl_->sim.dynamic_obstacle_poses(); }
 const ExplorationConfig& ExplorationTrial::config() const { return impl_->config; }
+
+const char* to_string(EndReason reason) {
+  switch (reason) {
+    case EndReason::NoFrontiers: return "no_frontiers";
+    case EndReason::TimeLimit: return "time_limit";
+    case EndReason::Running: break;
+  }
+  return "running";
+}
 
 Pose2 default_start_pose(const OccupancyGrid& ground_truth, const ExplorationConfig& config, std::uint64_t seed) {
   Rng rng = Rng::derive(seed, 0x57A27);

@@ -16,7 +16,7 @@ nlohmann::ordered_json deterministic_fields(const TrialResult& r, const TrialInf
   j["seed"] = info.seed;
   j["start"] = {info.start.x, info.start.y, info.start.yaw};
   j["completed"] = r.completed;
-  j["end_reason"] = r.end_reason;
+  j["end_reason"] = to_string(r.end_reason);
   j["time_s"] = r.time_s;
   j["distance_m"] = r.distance_m;
   j["exploration_rate"] = r.exploration_rate;

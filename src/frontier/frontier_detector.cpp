@@ -1,6 +1,7 @@
 #include <fhdrl/frontier/frontier_detector.hpp>
 
 #include <fhdrl/core/error.hpp>
+#include <fhdrl/core/grid_line.hpp>
 #include <fhdrl/frontier/frontier_cells.hpp>
 
 #include <algorithm>
@@ -46,24 +47,10 @@ double wall_contact_fraction(const OccupancyGrid& grid, const std::vector<Cell>&
 // point must see its frontier: the nearest reachable cell to a frontier can lie on the far side of
 // a wall, reachable only by a long detour, and the frontier is never seen from there.
 bool in_sight(const Costmap& costmap, Cell a, Cell b) {
-  const int dx = std::abs(b.x - a.x), dy = -std::abs(b.y - a.y);
-  const int sx = a.x < b.x ? 1 : -1, sy = a.y < b.y ? 1 : -1;
-  int err = dx + dy;
-  Cell c = a;
-  for (;;) {
+  return walk_bresenham(a, b, [&](Cell c) {
     const std::uint8_t v = costmap.at(c);
-    if (c != a && (v == Costmap::kLethal || v == Costmap::kNoInformation)) return false;
-    if (c == b) return true;
-    const int e2 = 2 * err;
-    if (e2 >= dy) {
-      err += dy;
-      c.x += sx;
-    }
-    if (e2 <= dx) {
-      err += dx;
-      c.y += sy;
-    }
-  }
+    return c == a || (v != Costmap::kLethal && v != Costmap::kNoInformation);
+  });
 }
 
 }  // namespace
@@ -116,8 +103,8 @@ const std::vector<Frontier>& FrontierDetector::cluster(const OccupancyGrid& grid
     }
     ++i;
     const double length = static_cast<double>(queue_.size()) * g.resolution;
-    if (length < config.min_size_m) continue;
-    if (config.max_wall_contact_fraction < 1.0 && wall_contact_fraction(grid, queue_) > config.max_wall_contact_fraction)
+    if (length < config_.min_size_m) continue;
+    if (config_.max_wall_contact_fraction < 1.0 && wall_contact_fraction(grid, queue_) > config_.max_wall_contact_fraction)
       continue;
     Frontier f;
     const double count = static_cast<double>(queue_.size());
@@ -143,8 +130,8 @@ const std::vector<Frontier>& FrontierDetector::cluster(const OccupancyGrid& grid
 void FrontierDetector::assign_goals(std::vector<Frontier>& frontiers, const Costmap& costmap,
                                     const PathDistanceField& path_distances) const {
   const GridGeometry& g = costmap.geometry;
-  const int n = static_cast<int>(std::ceil(config.goal_search_radius_m / g.resolution));
-  const double r2 = config.goal_search_radius_m * config.goal_search_radius_m;
+  const int n = static_cast<int>(std::ceil(config_.goal_search_radius_m / g.resolution));
+  const double r2 = config_.goal_search_radius_m * config_.goal_search_radius_m;
   for (Frontier& f : frontiers) {
     f.goal.reset();
     f.goal_cell.reset();
@@ -192,7 +179,7 @@ void FrontierDetector::assign_goals(std::vector<Frontier>& frontiers, const Cost
 std::vector<Frontier> FrontierDetector::detect(const OccupancyGrid& grid, const Costmap& costmap, const Pose2& robot) {
   assert(grid.geometry == costmap.geometry);
   std::vector<Frontier> result = cluster(grid);
-  path_distances_.compute(costmap, robot.position(), config.start_search_radius_m);
+  path_distances_.compute(costmap, robot.position(), config_.start_search_radius_m);
   assign_goals(result, costmap, path_distances_);
   return result;
 }

@@ -5,18 +5,15 @@
 #include <functional>
 
 namespace fhdrl {
+namespace {
 
-std::optional<Cell> PathDistanceField::compute(const Costmap& costmap, const Vec2& start,
-                                               double start_search_radius_m) {
-  geometry_ = costmap.geometry;
-  const GridGeometry& g = geometry_;
-  dist_.assign(g.size(), kUnreachable);
-  heap_.clear();
-  if (g.size() == 0) return std::nullopt;
-
-  // Seed: the start cell, or the nearest traversable cell within the search radius.
+// The start cell, or the nearest traversable cell within the search radius (its straight-line
+// distance in `seed_dist`).
+std::optional<Cell> seed_cell(const Costmap& costmap, const Vec2& start, double start_search_radius_m,
+                              double& seed_dist) {
+  const GridGeometry& g = costmap.geometry;
   std::optional<Cell> seed;
-  double seed_dist = 0.0;
+  seed_dist = 0.0;
   const Cell s = g.cell_of(start);
   if (g.contains(s) && Costmap::traversable(costmap.at(s))) {
     seed = s;
@@ -36,7 +33,40 @@ std::optional<Cell> PathDistanceField::compute(const Costmap& costmap, const Vec
     }
     seed_dist = best;
   }
+  return seed;
+}
+
+}  // namespace
+
+std::optional<Cell> PathDistanceField::compute(const Costmap& costmap, const Vec2& start,
+                                               double start_search_radius_m) {
+  return search(costmap, start, start_search_radius_m, nullptr);
+}
+
+std::optional<Cell> PathDistanceField::compute_until(const Costmap& costmap, const Vec2& start,
+                                                     const std::vector<Cell>& targets, double start_search_radius_m) {
+  return search(costmap, start, start_search_radius_m, &targets);
+}
+
+std::optional<Cell> PathDistanceField::search(const Costmap& costmap, const Vec2& start, double start_search_radius_m,
+                                              const std::vector<Cell>* targets) {
+  geometry_ = costmap.geometry;
+  const GridGeometry& g = geometry_;
+  dist_.assign(g.size(), kUnreachable);
+  heap_.clear();
+  if (g.size() == 0) return std::nullopt;
+
+  double seed_dist = 0.0;
+  const std::optional<Cell> seed = seed_cell(costmap, start, start_search_radius_m, seed_dist);
   if (!seed) return std::nullopt;
+  pending_.clear();
+  if (targets != nullptr) {
+    for (const Cell& t : *targets)
+      if (g.contains(t) && Costmap::traversable(costmap.at(t))) pending_.push_back(static_cast<std::uint32_t>(g.index(t)));
+    std::sort(pending_.begin(), pending_.end());
+    pending_.erase(std::unique(pending_.begin(), pending_.end()), pending_.end());
+    if (pending_.empty()) return seed;
+  }
 
   const auto greater = std::greater<std::pair<double, std::uint32_t>>();
   const std::size_t si = g.index(*seed);
@@ -52,6 +82,13 @@ std::optional<Cell> PathDistanceField::compute(const Costmap& costmap, const Vec
     const auto [d, idx] = heap_.back();
     heap_.pop_back();
     if (d > dist_[idx]) continue;  // a stale entry: lazy deletion keeps the heap a plain vector
+    if (targets != nullptr) {
+      const auto it = std::lower_bound(pending_.begin(), pending_.end(), idx);
+      if (it != pending_.end() && *it == idx) {
+        pending_.erase(it);
+        if (pending_.empty()) break;
+      }
+    }
     const int x = static_cast<int>(idx % static_cast<std::uint32_t>(w));
     const int y = static_cast<int>(idx / static_cast<std::uint32_t>(w));
     const bool left = x > 0 && Costmap::traversable(cost[idx - 1]);

@@ -1,12 +1,14 @@
 #pragma once
-// Module-private: the table-driven YAML loading that exploration_config.cpp and td3_training.cpp
-// share. A file is a map of sections, each a map of keys; every key has a setter, so a typo is an
+// Library-private (not installed): the table-driven YAML loading that every config loader
+// shares. A file is a map of sections, each a map of keys; every key has a setter, so a typo is an
 // error naming the file and `section.key` instead of a silently ignored line.
 #include <yaml-cpp/yaml.h>
 
 #include <functional>
 #include <map>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace fhdrl::yaml_sections {
 
@@ -18,6 +20,36 @@ template <typename T>
 Setter set(T& field) {
   return [&field](const YAML::Node& node) { field = node.as<T>(); };
 }
+
+/// `value` as a YAML scalar that reads back to the same value: "%.17g" for doubles (.inf, -.inf,
+/// .nan for the special values), true/false for bools.
+std::string scalar_text(double value);
+std::string scalar_text(int value);
+std::string scalar_text(bool value);
+std::string scalar_text(const std::string& value);
+
+/// Every field of a config, each once, under its `section.key`: the table the loader applies and
+/// the list a test compares a shipped YAML against, so a field cannot have a key in one and not
+/// the other.
+class FieldTable {
+ public:
+  /// A field read with node.as<T>() and shown with scalar_text().
+  template <typename T>
+  void add(const std::string& section, const std::string& key, T& field) {
+    add_custom(section, key, set(field), [&field] { return scalar_text(field); });
+  }
+  /// A field with its own reader (an enum by name) and text.
+  void add_custom(const std::string& section, const std::string& key, Setter setter,
+                  std::function<std::string()> text);
+
+  const std::map<std::string, Section>& sections() const { return sections_; }
+  /// ("section.key", value as YAML text) for every field, in the order added.
+  std::vector<std::pair<std::string, std::string>> values() const;
+
+ private:
+  std::map<std::string, Section> sections_;
+  std::vector<std::pair<std::string, std::function<std::string()>>> texts_;
+};
 
 /// Parses `path`; FileError when it cannot be read (`what` names the file's role), FormatError for
 /// bad YAML. A null node for an empty file.

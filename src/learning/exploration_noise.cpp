@@ -1,5 +1,5 @@
 #include <fhdrl/core/error.hpp>
-#include <fhdrl/nn/exploration_noise.hpp>
+#include <fhdrl/learning/exploration_noise.hpp>
 
 #include <algorithm>
 #include <cmath>

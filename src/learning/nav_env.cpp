@@ -1,28 +1,11 @@
 #include <fhdrl/core/error.hpp>
-#include <fhdrl/exploration/nav_env.hpp>
-#include <fhdrl/sim/start_pose.hpp>
+#include <fhdrl/learning/nav_env.hpp>
 
 #include <algorithm>
 #include <cassert>
 #include <cmath>
 
 namespace fhdrl {
-
-RewardKind parse_reward_kind(const std::string& name, const std::string& field) {
-  if (name == "paper") return RewardKind::Paper;
-  if (name == "progress") return RewardKind::Progress;
-  if (name == "drl_nav") return RewardKind::DrlNav;
-  throw ParameterError(field, "unknown reward '" + name + "'; valid: paper, progress, drl_nav");
-}
-
-std::string reward_kind_name(RewardKind kind) {
-  switch (kind) {
-    case RewardKind::Paper: return "paper";
-    case RewardKind::Progress: return "progress";
-    case RewardKind::DrlNav: return "drl_nav";
-  }
-  return "?";
-}
 
 std::string outcome_name(EpisodeOutcome outcome) {
   switch (outcome) {
@@ -32,58 +15,6 @@ std::string outcome_name(EpisodeOutcome outcome) {
     case EpisodeOutcome::Timeout: return "timeout";
   }
   return "?";
-}
-
-void RewardConfig::validate() const {
-  require(std::isfinite(paper_scale) && paper_scale > 0.0, "reward.paper_scale", "> 0", paper_scale);
-  require(std::isfinite(paper_denominator_min) && paper_denominator_min > 0.0, "reward.paper_denominator_min", "> 0",
-          paper_denominator_min);
-  require(std::isfinite(progress_gain) && progress_gain >= 0.0, "reward.progress_gain", ">= 0", progress_gain);
-  require(std::isfinite(turn_cost) && turn_cost >= 0.0, "reward.turn_cost", ">= 0", turn_cost);
-  require(std::isfinite(time_cost) && time_cost >= 0.0, "reward.time_cost", ">= 0", time_cost);
-  require(std::isfinite(proximity_range) && proximity_range > 0.0, "reward.proximity_range", "> 0 metres",
-          proximity_range);
-  require(std::isfinite(proximity_cost) && proximity_cost >= 0.0, "reward.proximity_cost", ">= 0", proximity_cost);
-  require(std::isfinite(approach_cost) && approach_cost >= 0.0, "reward.approach_cost", ">= 0", approach_cost);
-  require(std::isfinite(approach_range) && approach_range > 0.0, "reward.approach_range", "> 0 metres",
-          approach_range);
-  require(std::isfinite(approach_speed) && approach_speed > 0.0, "reward.approach_speed", "> 0 m/s",
-          approach_speed);
-  require(std::isfinite(goal_reward), "reward.goal_reward", "finite", goal_reward);
-  require(std::isfinite(collision_penalty), "reward.collision_penalty", "finite", collision_penalty);
-  require(std::isfinite(drl_goal_reward), "reward.drl_goal_reward", "finite", drl_goal_reward);
-  require(std::isfinite(drl_collision_penalty), "reward.drl_collision_penalty", "finite", drl_collision_penalty);
-}
-
-double compute_reward(const RewardConfig& c, const RewardInputs& in) {
-  switch (c.kind) {
-    case RewardKind::Paper: {
-      // Algorithm 2: the terminal rewards replace the shaped sum on the step they occur.
-      if (in.collided) return -2000.0 * c.paper_scale;
-      if (in.reached) return 5000.0 * c.paper_scale;
-      const double r_yaw = -std::abs(in.goal_angle);
-      const double r_angular = -in.omega * in.omega;
-      const double denominator = std::max(in.initial_distance + in.distance - 1.0, c.paper_denominator_min);
-      const double r_distance = 2.0 * in.initial_distance / denominator;
-      const double r_obstacle = in.min_range < 1.5 * in.collision_range ? -50.0 : 0.0;
-      return (r_yaw + r_angular + r_distance + r_obstacle) * c.paper_scale;
-    }
-    case RewardKind::Progress: {
-      if (in.collided) return c.collision_penalty;
-      if (in.reached) return c.goal_reward;
-      const double proximity =
-          in.min_range < c.proximity_range ? (c.proximity_range - in.min_range) / c.proximity_range : 0.0;
-      return c.progress_gain * (in.previous_distance - in.distance) - c.turn_cost * std::abs(in.omega) / in.max_omega -
-             c.time_cost - c.proximity_cost * proximity - c.approach_cost * in.approach;
-    }
-    case RewardKind::DrlNav: {
-      if (in.collided) return c.drl_collision_penalty;
-      if (in.reached) return c.drl_goal_reward;
-      const double proximity = in.min_range < 1.0 ? 1.0 - in.min_range : 0.0;
-      return in.v / in.max_v / 2.0 - std::abs(in.omega) / in.max_omega / 2.0 - proximity / 2.0;
-    }
-  }
-  return 0.0;
 }
 
 NavEnvConfig::NavEnvConfig() { sim.obstacles.count = 6; }
@@ -127,14 +58,6 @@ std::uint64_t mix(std::uint64_t z) {  // splitmix64 finaliser
   return z ^ (z >> 31);
 }
 
-void fill_rect(OccupancyGrid& grid, const Vec2& lo, const Vec2& hi) {
-  const GridGeometry& g = grid.geometry;
-  const Cell a = g.cell_of(lo);
-  const Cell b = g.cell_of(hi);
-  for (int y = std::max(0, a.y); y <= std::min(g.height - 1, b.y); ++y)
-    for (int x = std::max(0, a.x); x <= std::min(g.width - 1, b.x); ++x) grid.at({x, y}) = OccupancyGrid::kOccupied;
-}
-
 }  // namespace
 
 std::uint64_t training_episode_seed(std::uint64_t seed, std::uint64_t episode) {
@@ -146,35 +69,6 @@ std::uint64_t evaluation_episode_seed(std::uint64_t seed, std::uint64_t episode)
 }
 
 std::uint64_t selection_evaluation_seed(std::uint64_t seed) { return mix(seed ^ 0x5E1EC7ull); }
-
-OccupancyGrid make_arena(const NavEnvConfig& c, Rng& rng) {
-  GridGeometry g;
-  g.resolution = c.resolution;
-  g.width = g.height = static_cast<int>(std::lround(c.arena_size / c.resolution)) + 2;
-  g.origin = Vec2(-c.resolution, -c.resolution);  // the inside of the walls spans [0, arena_size]^2
-  OccupancyGrid grid(g, OccupancyGrid::kFree);
-  for (int i = 0; i < g.width; ++i) {
-    grid.at({i, 0}) = grid.at({i, g.height - 1}) = OccupancyGrid::kOccupied;
-    grid.at({0, i}) = grid.at({g.width - 1, i}) = OccupancyGrid::kOccupied;
-  }
-  const double s = c.arena_size;
-  const int boxes = c.min_boxes + static_cast<int>(rng.uniform_int(static_cast<std::uint64_t>(c.max_boxes - c.min_boxes + 1)));
-  for (int i = 0; i < boxes; ++i) {
-    const double w = rng.uniform(c.box_min, c.box_max);
-    const double h = rng.uniform(c.box_min, c.box_max);
-    const Vec2 centre(rng.uniform(0.0, s), rng.uniform(0.0, s));
-    fill_rect(grid, centre - Vec2(w / 2, h / 2), centre + Vec2(w / 2, h / 2));
-  }
-  const int walls = static_cast<int>(rng.uniform_int(static_cast<std::uint64_t>(c.max_walls + 1)));
-  for (int i = 0; i < walls; ++i) {
-    const double length = rng.uniform(c.wall_min, c.wall_max);
-    const bool horizontal = rng.uniform() < 0.5;
-    const Vec2 start(rng.uniform(0.0, s), rng.uniform(0.0, s));
-    const Vec2 extent = horizontal ? Vec2(length, 0.1) : Vec2(0.1, length);
-    fill_rect(grid, start, start + extent);
-  }
-  return grid;
-}
 
 NavEnv::NavEnv(NavEnvConfig config)
     : config_(std::move(config)),
@@ -188,57 +82,6 @@ NavEnv::NavEnv(NavEnvConfig config)
 
 NavEnv::~NavEnv() = default;
 
-bool NavEnv::draw_start_and_goal(Rng& rng) {
-  const double radius = config_.sim.robot.circumscribed_radius() + config_.start_clearance;
-  footprint_free_mask(world_, radius, true, free_mask_);
-  const GridGeometry& g = world_.geometry;
-  std::size_t free_count = 0;
-  for (const auto m : free_mask_) free_count += m;
-  if (free_count == 0) return false;
-  for (int attempt = 0; attempt < 20; ++attempt) {
-    // The k-th free cell, uniform over free cells.
-    std::size_t k = static_cast<std::size_t>(rng.uniform_int(free_count));
-    std::size_t start_index = 0;
-    for (std::size_t i = 0; i < free_mask_.size(); ++i)
-      if (free_mask_[i] && k-- == 0) {
-        start_index = i;
-        break;
-      }
-    // Goals must be reachable: the start's 4-connected region of footprint-free cells.
-    component_.clear();
-    stack_.assign(1, start_index);
-    std::vector<std::uint8_t>& seen = free_mask_;  // cells of the region are marked 2
-    seen[start_index] = 2;
-    while (!stack_.empty()) {
-      const std::size_t i = stack_.back();
-      stack_.pop_back();
-      component_.push_back(static_cast<int>(i));
-      const Cell c = g.cell(i);
-      const Cell next[4] = {{c.x + 1, c.y}, {c.x - 1, c.y}, {c.x, c.y + 1}, {c.x, c.y - 1}};
-      for (const Cell n : next) {
-        if (!g.contains(n)) continue;
-        const std::size_t j = g.index(n);
-        if (seen[j] == 1) {
-          seen[j] = 2;
-          stack_.push_back(j);
-        }
-      }
-    }
-    const Vec2 start = g.center(g.cell(start_index));
-    for (int tries = 0; tries < 100; ++tries) {
-      const auto j = static_cast<std::size_t>(component_[rng.uniform_int(component_.size())]);
-      const Vec2 goal = g.center(g.cell(j));
-      const double d = (goal - start).norm();
-      if (d < config_.goal_min || d > goal_max_) continue;
-      start_ = Pose2{start.x(), start.y(), rng.uniform(-M_PI, M_PI)};
-      goal_ = goal;
-      return true;
-    }
-    for (auto& m : free_mask_) m = m ? 1 : 0;  // unmark the region and try another start
-  }
-  return false;
-}
-
 const float* NavEnv::reset(std::uint64_t episode_seed) {
   Rng rng(episode_seed);
   for (int attempt = 0;; ++attempt) {
@@ -247,7 +90,8 @@ const float* NavEnv::reset(std::uint64_t episode_seed) {
       world_ = config_.maps[rng.uniform_int(config_.maps.size())];
     else
       world_ = make_arena(config_, rng);
-    if (!draw_start_and_goal(rng)) {
+    const double radius = config_.sim.robot.circumscribed_radius() + config_.start_clearance;
+    if (!sampler_.draw(world_, radius, config_.goal_min, goal_max_, rng, start_, goal_)) {
       if (attempt > 50) throw Error("NavEnv: no start/goal pair found in 50 arenas; check env.goal_min/goal_max");
       continue;
     }

@@ -1,5 +1,5 @@
 #include <fhdrl/core/error.hpp>
-#include <fhdrl/nn/replay_buffer.hpp>
+#include <fhdrl/learning/replay_buffer.hpp>
 
 #include <algorithm>
 #include <cassert>

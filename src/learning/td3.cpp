@@ -1,8 +1,8 @@
 #include <fhdrl/core/error.hpp>
 #include <fhdrl/io/atomic_file.hpp>
 #include <fhdrl/io/safetensors.hpp>
+#include <fhdrl/learning/td3.hpp>
 #include <fhdrl/nn/mlp_io.hpp>
-#include <fhdrl/nn/td3.hpp>
 
 #include <nlohmann/json.hpp>
 
@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <utility>
 
 namespace fhdrl {
 namespace {
@@ -213,20 +214,29 @@ Td3Losses Td3::update(Rng& rng) {
   return losses;
 }
 
-void Td3::save_checkpoint(const std::string& dir) const {
+void Td3::save_checkpoint(const std::string& dir, const std::function<void(const std::string&)>& after_file) const {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) throw FileError(dir, "cannot create checkpoint directory: " + ec.message());
   const std::filesystem::path root(dir);
-  save_mlp(actor_, (root / "actor.safetensors").string());
-  save_mlp(actor_target_, (root / "actor_target.safetensors").string());
-  save_mlp(critic1_, (root / "critic1.safetensors").string());
-  save_mlp(critic2_, (root / "critic2.safetensors").string());
-  save_mlp(critic1_target_, (root / "critic1_target.safetensors").string());
-  save_mlp(critic2_target_, (root / "critic2_target.safetensors").string());
-  save_adam(actor_opt_, (root / "actor_adam.safetensors").string());
-  save_adam(critic1_opt_, (root / "critic1_adam.safetensors").string());
-  save_adam(critic2_opt_, (root / "critic2_adam.safetensors").string());
+  auto written = [&](const std::string& name) {
+    if (after_file) after_file((root / name).string());
+  };
+  const std::pair<const Mlp*, const char*> networks[] = {
+      {&actor_, "actor.safetensors"},         {&actor_target_, "actor_target.safetensors"},
+      {&critic1_, "critic1.safetensors"},     {&critic2_, "critic2.safetensors"},
+      {&critic1_target_, "critic1_target.safetensors"}, {&critic2_target_, "critic2_target.safetensors"}};
+  for (const auto& [net, name] : networks) {
+    save_mlp(*net, (root / name).string());
+    written(name);
+  }
+  const std::pair<const Adam*, const char*> optimizers[] = {{&actor_opt_, "actor_adam.safetensors"},
+                                                            {&critic1_opt_, "critic1_adam.safetensors"},
+                                                            {&critic2_opt_, "critic2_adam.safetensors"}};
+  for (const auto& [adam, name] : optimizers) {
+    save_adam(*adam, (root / name).string());
+    written(name);
+  }
 
   SafeTensors replay;
   const auto n = static_cast<std::int64_t>(buffer_.size());
@@ -237,6 +247,7 @@ void Td3::save_checkpoint(const std::string& dir) const {
   replay.tensors["reward"] = vector_tensor(buffer_.reward_data().data(), n, 1);
   replay.tensors["done"] = vector_tensor(buffer_.done_data().data(), n, 1);
   write_safetensors((root / "replay_buffer.safetensors").string(), replay);
+  written("replay_buffer.safetensors");
 
   const json state = {
       {"version", kCheckpointVersion},
@@ -255,6 +266,7 @@ void Td3::save_checkpoint(const std::string& dir) const {
         {"policy_delay", config_.policy_delay}, {"batch_size", config_.batch_size}}}};
   // The JSON is written last: a checkpoint without it is incomplete and load refuses it.
   write_file_atomically((root / kCheckpointJson).string(), state.dump(2) + "\n");
+  written(kCheckpointJson);
 }
 
 void Td3::load_checkpoint(const std::string& dir) {

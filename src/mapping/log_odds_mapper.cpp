@@ -1,3 +1,4 @@
+#include <fhdrl/core/grid_line.hpp>
 #include <fhdrl/mapping/log_odds_mapper.hpp>
 
 #include "mapping/beam_model.hpp"
@@ -47,7 +48,6 @@ void LogOddsMapper::apply(CellEvidence& cell, std::size_t index, float delta) {
 
 void LogOddsMapper::trace_free(const Vec2& from, const Vec2& to) {
   const GridGeometry& g = geometry_;
-  const double res = g.resolution;
   const Vec2 delta = to - from;
   const double length = delta.norm();
   if (!(length > 0.0)) return;
@@ -76,18 +76,10 @@ void LogOddsMapper::trace_free(const Vec2& from, const Vec2& to) {
     if (cell == end) return;
   }
 
-  // Amanatides-Woo traversal. Boundaries are measured from `from` even after clipping, so the
-  // cells visited are those of the unclipped ray; ties step in y first, as OctoMap's computeRayKeys.
-  // A huge finite value stands in for infinity so that `t += dt * step` stays branch-free (0 * inf is NaN).
-  constexpr double kFar = 1e300;
-  int x = cell.x, y = cell.y;
-  const int sx = dir.x() > 0.0 ? 1 : (dir.x() < 0.0 ? -1 : 0);
-  const int sy = dir.y() > 0.0 ? 1 : (dir.y() < 0.0 ? -1 : 0);
-  double tx = sx != 0 ? (g.origin.x() + (x + (sx > 0 ? 1 : 0)) * res - from.x()) / dir.x() : kFar;
-  double ty = sy != 0 ? (g.origin.y() + (y + (sy > 0 ? 1 : 0)) * res - from.y()) / dir.y() : kFar;
-  const double dtx = sx != 0 ? res / std::abs(dir.x()) : kFar;
-  const double dty = sy != 0 ? res / std::abs(dir.y()) : kFar;
-  const std::ptrdiff_t row = sy * static_cast<std::ptrdiff_t>(g.width);
+  // Boundaries are measured from `from` even after clipping, so the cells visited are those of the
+  // unclipped ray; ties step in y first, as OctoMap's computeRayKeys.
+  GridRay ray = GridRay::in_metres(g, from.x(), from.y(), dir.x(), dir.y(), cell);
+  const std::ptrdiff_t row = ray.step_y * static_cast<std::ptrdiff_t>(g.width);
   // Locals, not members: stores into the cells could otherwise alias them and force reloads.
   CellEvidence* const cells = cells_.data();
   const std::uint32_t epoch = epoch_;
@@ -101,17 +93,11 @@ void LogOddsMapper::trace_free(const Vec2& from, const Vec2& to) {
       // A cell at the lower clamp is already free and a miss cannot move it.
       if (evidence.log_odds > saturated_free) apply(evidence, static_cast<std::size_t>(index), miss_);
     }
-    // Branch-free step: which axis comes next is a coin flip the predictor cannot learn.
-    const int along_x = tx < ty;
-    const int along_y = 1 - along_x;
-    x += along_x * sx;
-    y += along_y * sy;
-    index += along_x * sx + along_y * row;
-    tx += dtx * along_x;
-    ty += dty * along_y;
-    if (static_cast<unsigned>(x) >= width || static_cast<unsigned>(y) >= height) return;
-    if (x == end.x && y == end.y) return;
-    if (std::min(tx, ty) > length) return;
+    const int along_x = ray.advance();
+    index += along_x * ray.step_x + (1 - along_x) * row;
+    if (static_cast<unsigned>(ray.cell.x) >= width || static_cast<unsigned>(ray.cell.y) >= height) return;
+    if (ray.cell == end) return;
+    if (ray.exit_t() > length) return;
   }
 }
 

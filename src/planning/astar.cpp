@@ -11,8 +11,8 @@ namespace fhdrl {
 void PlannerConfig::validate() const {
   require(std::isfinite(cost_weight) && cost_weight >= 0.0, "PlannerConfig.cost_weight", "finite and >= 0",
           cost_weight);
-  require(std::isfinite(unknown_cost) && unknown_cost >= 0.0 && unknown_cost <= 252.0, "PlannerConfig.unknown_cost",
-          "in [0, 252]", unknown_cost);
+  require(std::isfinite(unknown_cost) && unknown_cost >= 0.0 && unknown_cost <= Costmap::kMaxInflated,
+          "PlannerConfig.unknown_cost", "in [0, 252]", unknown_cost);
 }
 
 namespace {
@@ -64,39 +64,15 @@ double AStarPlanner::enter_cost(std::uint8_t from_cost, std::uint8_t to_cost) co
   const bool from_passable =
       from_cost < Costmap::kInscribed || (from_cost == Costmap::kNoInformation && config_.allow_unknown);
   // Escaping the start's inscribed band: inscribed cells stay enterable at the highest passable cost.
-  if (!from_passable && to_cost == Costmap::kInscribed) return 252.0;
+  if (!from_passable && to_cost == Costmap::kInscribed) return Costmap::kMaxInflated;
   return -1.0;
 }
 
-void AStarPlanner::plan(const Costmap& costmap, Cell start, Cell goal, PlanResult& out) {
-  out.cells.clear();
-  out.path.clear();
-  out.cost = 0.0;
-  out.length_m = 0.0;
+bool AStarPlanner::search(const Costmap& costmap, Cell start, Cell goal) {
   const GridGeometry& geo = costmap.geometry;
-  if (!geo.contains(start) || costmap.at(start) == Costmap::kLethal) {
-    out.status = PlanResult::Status::StartBlocked;
-    return;
-  }
-  if (!geo.contains(goal)) {
-    out.status = PlanResult::Status::GoalBlocked;
-    return;
-  }
-  if (start == goal) {
-    out.status = PlanResult::Status::Ok;
-    out.cells.push_back(start);
-    out.path.push_back(geo.center(start));
-    return;
-  }
-  const std::uint8_t goal_cost = costmap.at(goal);
-  if (!(goal_cost < Costmap::kInscribed || (goal_cost == Costmap::kNoInformation && config_.allow_unknown))) {
-    out.status = PlanResult::Status::GoalBlocked;
-    return;
-  }
-
   prepare(geo.size());
   const double res = geo.resolution;
-  const double weight = config_.cost_weight / 252.0;
+  const double weight = config_.cost_weight / Costmap::kMaxInflated;
   const auto start_index = static_cast<std::int32_t>(geo.index(start));
   const auto goal_index = static_cast<std::int32_t>(geo.index(goal));
   seen_stamp_[start_index] = stamp_;
@@ -139,10 +115,40 @@ void AStarPlanner::plan(const Costmap& costmap, Cell start, Cell goal, PlanResul
       std::push_heap(heap_.begin(), heap_.end(), HeapOrder{});
     }
   }
-  if (!found) {
+  return found;
+}
+
+void AStarPlanner::plan(const Costmap& costmap, Cell start, Cell goal, PlanResult& out) {
+  out.cells.clear();
+  out.path.clear();
+  out.cost = 0.0;
+  out.length_m = 0.0;
+  const GridGeometry& geo = costmap.geometry;
+  if (!geo.contains(start) || costmap.at(start) == Costmap::kLethal) {
+    out.status = PlanResult::Status::StartBlocked;
+    return;
+  }
+  if (!geo.contains(goal)) {
+    out.status = PlanResult::Status::GoalBlocked;
+    return;
+  }
+  if (start == goal) {
+    out.status = PlanResult::Status::Ok;
+    out.cells.push_back(start);
+    out.path.push_back(geo.center(start));
+    return;
+  }
+  const std::uint8_t goal_cost = costmap.at(goal);
+  if (!(goal_cost < Costmap::kInscribed || (goal_cost == Costmap::kNoInformation && config_.allow_unknown))) {
+    out.status = PlanResult::Status::GoalBlocked;
+    return;
+  }
+
+  if (!search(costmap, start, goal)) {
     out.status = PlanResult::Status::NoPath;
     return;
   }
+  const auto goal_index = static_cast<std::int32_t>(geo.index(goal));
   out.status = PlanResult::Status::Ok;
   out.cost = g_[goal_index];
   for (std::int32_t i = goal_index; i >= 0; i = parent_[i]) out.cells.push_back(geo.cell(static_cast<std::size_t>(i)));

@@ -1,4 +1,5 @@
 #include <fhdrl/core/error.hpp>
+#include <fhdrl/core/grid_line.hpp>
 #include <fhdrl/planning/path_utils.hpp>
 
 #include <algorithm>
@@ -16,44 +17,28 @@ double path_length(const Path& path) {
 bool segment_clear(const Costmap& costmap, const Vec2& a, const Vec2& b, int cost_limit) {
   const GridGeometry& geo = costmap.geometry;
   auto clear = [&](Cell c) { return geo.contains(c) && static_cast<int>(costmap.at(c)) < cost_limit; };
-  // Grid traversal in cell units (Amanatides & Woo), touching both neighbours where the segment passes
-  // exactly through a cell corner, so the check is a supercover.
+  // The segment in cell units, touching both neighbours where it passes exactly through a cell
+  // corner, so the check is a supercover.
   const double ax = (a.x() - geo.origin.x()) / geo.resolution;
   const double ay = (a.y() - geo.origin.y()) / geo.resolution;
   const double bx = (b.x() - geo.origin.x()) / geo.resolution;
   const double by = (b.y() - geo.origin.y()) / geo.resolution;
-  Cell c{static_cast<int>(std::floor(ax)), static_cast<int>(std::floor(ay))};
+  GridRay ray = GridRay::in_cells(ax, ay, bx - ax, by - ay);
   const Cell end{static_cast<int>(std::floor(bx)), static_cast<int>(std::floor(by))};
-  if (!clear(c) || !clear(end)) return false;
-  const double dx = bx - ax;
-  const double dy = by - ay;
-  const int step_x = dx > 0 ? 1 : -1;
-  const int step_y = dy > 0 ? 1 : -1;
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  const double delta_x = dx != 0.0 ? 1.0 / std::abs(dx) : kInf;
-  const double delta_y = dy != 0.0 ? 1.0 / std::abs(dy) : kInf;
-  double t_x = dx != 0.0 ? (step_x > 0 ? std::floor(ax) + 1.0 - ax : ax - std::floor(ax)) * delta_x : kInf;
-  double t_y = dy != 0.0 ? (step_y > 0 ? std::floor(ay) + 1.0 - ay : ay - std::floor(ay)) * delta_y : kInf;
+  if (!clear(ray.cell) || !clear(end)) return false;
   constexpr double kCornerEps = 1e-9;
-  int steps_left = std::abs(end.x - c.x) + std::abs(end.y - c.y);
+  int steps_left = std::abs(end.x - ray.cell.x) + std::abs(end.y - ray.cell.y);
   while (steps_left > 0) {
-    if (std::abs(t_x - t_y) < kCornerEps) {
-      if (!clear({c.x + step_x, c.y}) || !clear({c.x, c.y + step_y})) return false;
-      c.x += step_x;
-      c.y += step_y;
-      t_x += delta_x;
-      t_y += delta_y;
+    if (std::abs(ray.t_x - ray.t_y) < kCornerEps) {
+      const Cell c = ray.cell;
+      if (!clear({c.x + ray.step_x, c.y}) || !clear({c.x, c.y + ray.step_y})) return false;
+      ray.advance_both();
       steps_left -= 2;
-    } else if (t_x < t_y) {
-      c.x += step_x;
-      t_x += delta_x;
-      --steps_left;
     } else {
-      c.y += step_y;
-      t_y += delta_y;
+      ray.advance();
       --steps_left;
     }
-    if (!clear(c)) return false;
+    if (!clear(ray.cell)) return false;
   }
   return true;
 }

@@ -1,6 +1,8 @@
 #include <fhdrl/scoring/frontier_selector.hpp>
 
 #include <fhdrl/core/error.hpp>
+#include <fhdrl/core/text.hpp>
+#include "scoring/selector_support.hpp"
 #include <fhdrl/scoring/distance_score.hpp>
 #include <fhdrl/scoring/occupancy_score.hpp>
 
@@ -11,30 +13,9 @@
 namespace fhdrl {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-double path_distance_of(const Frontier& f, const SelectionContext& ctx) {
-  if (!f.goal_cell) return kInf;
-  if (ctx.path_distances != nullptr) return ctx.path_distances->at(*f.goal_cell);
-  return f.path_distance_m;
-}
-
-// Shared shape of every selector: score each frontier, then argmin h over the reachable ones.
-template <typename ScoreFn>
-Selection select_with(const std::vector<Frontier>& frontiers, const SelectionContext& ctx, ScoreFn score) {
-  Selection s;
-  s.scores.reserve(frontiers.size());
-  for (const Frontier& f : frontiers) {
-    FrontierScore fs = score(f);
-    fs.reachable = f.goal.has_value() && std::isfinite(path_distance_of(f, ctx));
-    s.scores.push_back(fs);
-  }
-  for (std::size_t i = 0; i < s.scores.size(); ++i) {
-    if (!s.scores[i].reachable || std::isnan(s.scores[i].h)) continue;
-    if (!s.chosen || s.scores[i].h < s.scores[*s.chosen].h) s.chosen = i;
-  }
-  return s;
-}
+using selector_support::kInf;
+using selector_support::path_distance_of;
+using selector_support::select_with;
 
 class FhSelector final : public FrontierSelector {
  public:
@@ -47,6 +28,57 @@ class FhSelector final : public FrontierSelector {
       s.D = distance_score(d, c_.alpha, c_.beta);
       s.O = occupancy_score(f, ctx.costmap);
       s.h = c_.gamma * *s.D + (1.0 - c_.gamma) * *s.O;
+      return s;
+    });
+  }
+
+ private:
+  HeuristicConfig c_;
+};
+
+// The paper's h with d = path distance to the goal point instead of the straight line: does the
+// formula work once distance means travel?
+class FhPathSelector final : public FrontierSelector {
+ public:
+  explicit FhPathSelector(const HeuristicConfig& c) : c_(c) {}
+  std::string name() const override { return "fh-path"; }
+  Selection select(const std::vector<Frontier>& frontiers, const SelectionContext& ctx) const override {
+    return select_with(frontiers, ctx, [&](const Frontier& f) {
+      FrontierScore s;
+      const double d = path_distance_of(f, ctx);
+      s.D = std::isfinite(d) ? distance_score(d, c_.alpha, c_.beta) : 1.0;
+      s.O = occupancy_score(f, ctx.costmap);
+      s.h = c_.gamma * *s.D + (1.0 - c_.gamma) * *s.O;
+      return s;
+    });
+  }
+
+ private:
+  HeuristicConfig c_;
+};
+
+// explore_lite's frontierCost (m-explore-ros2 frontier_search.cpp) on the harness's frontiers:
+// potential_scale · min_distance · resolution − gain_scale · cells · resolution, min_distance the
+// straight line from the centre of the robot's cell to the nearest frontier cell's centre, metres
+// (so the distance term carries resolution twice, as that code does). Frontiers of fewer than
+// min_frontier_size / resolution cells are never chosen.
+class ExploreLiteSelector final : public FrontierSelector {
+ public:
+  explicit ExploreLiteSelector(const HeuristicConfig& c) : c_(c) {}
+  std::string name() const override { return "explore-lite"; }
+  Selection select(const std::vector<Frontier>& frontiers, const SelectionContext& ctx) const override {
+    const GridGeometry& g = ctx.costmap.geometry;
+    const Vec2 reference = g.center(g.cell_of(ctx.robot.position()));
+    return select_with(frontiers, ctx, [&](const Frontier& f) {
+      FrontierScore s;
+      const double size_m = static_cast<double>(f.cells.size()) * g.resolution;
+      if (f.cells.empty() || size_m < c_.explore_lite_min_frontier_size_m) {
+        s.h = kInf;
+        return s;
+      }
+      double d2 = kInf;
+      for (const Cell& c : f.cells) d2 = std::min(d2, (g.center(c) - reference).squaredNorm());
+      s.h = c_.explore_lite_potential_scale * std::sqrt(d2) * g.resolution - c_.explore_lite_gain_scale * size_m;
       return s;
     });
   }
@@ -158,7 +190,9 @@ class GdaeSelector final : public FrontierSelector {
 
 FrontierSelector::~FrontierSelector() = default;
 
-std::vector<std::string> selector_names() { return {"fh", "fh-as-coded", "nf", "cfe", "gdae"}; }
+std::vector<std::string> selector_names() {
+  return {"fh", "fh-as-coded", "nf", "cfe", "gdae", "explore-lite", "fh-path", "gain", "tour"};
+}
 
 std::unique_ptr<FrontierSelector> make_selector(const std::string& name, const HeuristicConfig& config) {
   config.validate();
@@ -167,9 +201,11 @@ std::unique_ptr<FrontierSelector> make_selector(const std::string& name, const H
   if (name == "nf") return std::make_unique<NearestFrontierSelector>();
   if (name == "cfe") return std::make_unique<CfeSelector>(config);
   if (name == "gdae") return std::make_unique<GdaeSelector>(config);
-  std::string valid;
-  for (const std::string& n : selector_names()) valid += (valid.empty() ? "" : ", ") + n;
-  throw ParameterError("selector", "unknown name '" + name + "', expected one of: " + valid);
+  if (name == "explore-lite") return std::make_unique<ExploreLiteSelector>(config);
+  if (name == "fh-path") return std::make_unique<FhPathSelector>(config);
+  if (name == "gain") return make_gain_selector(config);
+  if (name == "tour") return make_tour_selector(config);
+  throw ParameterError("selector", "unknown name '" + name + "', expected one of: " + join(selector_names(), ", "));
 }
 
 }  // namespace fhdrl

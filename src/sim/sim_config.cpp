@@ -11,18 +11,6 @@ bool non_negative(double v) { return std::isfinite(v) && v >= 0.0; }
 
 }  // namespace
 
-double RobotConfig::circumscribed_radius() const { return 0.5 * std::hypot(length, width); }
-
-void RobotConfig::validate() const {
-  require(positive(length), "robot.length", "> 0 metres", length);
-  require(positive(width), "robot.width", "> 0 metres", width);
-  require(positive(mass), "robot.mass", "> 0 kg", mass);
-  require(positive(max_v), "robot.max_v", "> 0 m/s", max_v);
-  require(positive(max_omega), "robot.max_omega", "> 0 rad/s", max_omega);
-  require(positive(max_accel_v), "robot.max_accel_v", "> 0 m/s^2", max_accel_v);
-  require(positive(max_accel_omega), "robot.max_accel_omega", "> 0 rad/s^2", max_accel_omega);
-}
-
 void LidarConfig::validate() const {
   require(beams >= 1 && beams <= 100000, "lidar.beams", "in [1, 100000]", beams);
   require(non_negative(range_min), "lidar.range_min", ">= 0 metres", range_min);

@@ -1,4 +1,5 @@
 #include <fhdrl/core/error.hpp>
+#include <fhdrl/core/grid_line.hpp>
 #include <fhdrl/core/rng.hpp>
 #include <fhdrl/sim/simulation.hpp>
 #include <fhdrl/sim/start_pose.hpp>
@@ -172,7 +173,7 @@ void Simulation::Impl::build_static(const OccupancyGrid& grid) {
 }
 
 void Simulation::Impl::build_robot(const Pose2& start) {
-  const RobotConfig& rc = cfg.robot;
+  const RobotDescription& rc = cfg.robot;
   b2BodyDef def;
   def.type = b2_dynamicBody;
   def.position = to_box2d(start.position());
@@ -208,13 +209,17 @@ bool Simulation::Impl::obstacle_blocked(std::size_t self, const Vec2& centre) co
   return false;
 }
 
+// Every cell the segment a -> b crosses (Box2D world frame) is free for an obstacle.
 bool Simulation::Impl::in_sight(const Vec2& a, const Vec2& b) const {
-  const double step = 0.5 * geometry.resolution;
-  const int n = static_cast<int>(std::ceil((b - a).norm() / step));
-  for (int k = 0; k <= n; ++k) {
-    const Vec2 p = a + (b - a) * (n == 0 ? 0.0 : static_cast<double>(k) / n);
-    const Cell c = geometry.cell_of(p + offset);
-    if (!geometry.contains(c) || !obstacle_free[geometry.index(c)]) return false;
+  auto free = [&](Cell c) { return geometry.contains(c) && obstacle_free[geometry.index(c)] != 0; };
+  const double res = geometry.resolution;
+  const Vec2 pa = (a + offset - geometry.origin) / res, pb = (b + offset - geometry.origin) / res;
+  GridRay ray = GridRay::in_cells(pa.x(), pa.y(), pb.x() - pa.x(), pb.y() - pa.y());
+  const Cell end = geometry.cell_of(b + offset);
+  if (!free(ray.cell)) return false;
+  while (ray.cell != end && ray.exit_t() <= 1.0) {
+    ray.advance();
+    if (!free(ray.cell)) return false;
   }
   return true;
 }
@@ -350,20 +355,14 @@ double Simulation::Impl::static_range(const Vec2& origin, const Vec2& dir, doubl
   const std::ptrdiff_t stride = w + 2;
   std::ptrdiff_t idx = static_cast<std::ptrdiff_t>(cy + 1) * stride + (cx + 1);
   if (walk[idx] == kWalkSolid) return 0.0;
-  const double delta_x = dir.x() != 0.0 ? 1.0 / std::abs(dir.x()) : inf;
-  const double delta_y = dir.y() != 0.0 ? 1.0 / std::abs(dir.y()) : inf;
-  double next_x = dir.x() > 0 ? (cx + 1 - px) * delta_x : dir.x() < 0 ? (px - cx) * delta_x : inf;
-  double next_y = dir.y() > 0 ? (cy + 1 - py) * delta_y : dir.y() < 0 ? (py - cy) * delta_y : inf;
-  const std::ptrdiff_t step_x = dir.x() > 0 ? 1 : -1;
-  const std::ptrdiff_t step_y = dir.y() > 0 ? stride : -stride;
+  GridRay ray = GridRay::in_cells(px, py, dir.x(), dir.y());
+  const std::ptrdiff_t step_x = ray.step_x;
+  const std::ptrdiff_t step_y = ray.step_y * stride;
   const double t_max = max_range / res;
   while (true) {
-    const bool along_x = next_x < next_y;
-    const double t = along_x ? next_x : next_y;
+    const double t = ray.exit_t();
     if (t > t_max) return inf;
-    idx += along_x ? step_x : step_y;
-    next_x += along_x ? delta_x : 0.0;
-    next_y += along_x ? 0.0 : delta_y;
+    idx += ray.advance() ? step_x : step_y;
     const std::uint8_t cell = walk[idx];
     if (cell != kWalkClear) return cell == kWalkSolid ? t * res : inf;
   }
@@ -459,7 +458,7 @@ Simulation& Simulation::operator=(Simulation&&) noexcept = default;
 
 void Simulation::step(const Twist& requested) {
   Impl& m = *impl_;
-  const RobotConfig& rc = m.cfg.robot;
+  const RobotDescription& rc = m.cfg.robot;
   const double v_goal = std::isfinite(requested.v) ? clamp_abs(requested.v, rc.max_v) : 0.0;
   const double w_goal = std::isfinite(requested.omega) ? clamp_abs(requested.omega, rc.max_omega) : 0.0;
   m.command.v += clamp_abs(v_goal - m.command.v, rc.max_accel_v * m.dt);

@@ -23,7 +23,7 @@ double axis_gap(double p, double lo) { return std::max({0.0, lo - p, p - (lo + 1
 
 }  // namespace
 
-std::optional<std::string> pose_conflict(const OccupancyGrid& grid, const Pose2& pose, const RobotConfig& robot,
+std::optional<std::string> pose_conflict(const OccupancyGrid& grid, const Pose2& pose, const RobotDescription& robot,
                                          double clearance_m, bool unknown_as_solid) {
   const GridGeometry& g = grid.geometry;
   const double radius = robot.circumscribed_radius() + clearance_m;
@@ -61,7 +61,7 @@ std::optional<std::string> pose_conflict(const OccupancyGrid& grid, const Pose2&
   return std::nullopt;
 }
 
-bool pose_is_free(const OccupancyGrid& grid, const Pose2& pose, const RobotConfig& robot, double clearance_m,
+bool pose_is_free(const OccupancyGrid& grid, const Pose2& pose, const RobotDescription& robot, double clearance_m,
                   bool unknown_as_solid) {
   return !pose_conflict(grid, pose, robot, clearance_m, unknown_as_solid).has_value();
 }
@@ -110,7 +110,7 @@ void footprint_free_mask(const OccupancyGrid& grid, double radius_m, bool unknow
   }
 }
 
-Pose2 random_start_pose(const OccupancyGrid& grid, const RobotConfig& robot, Rng& rng, double clearance_m,
+Pose2 random_start_pose(const OccupancyGrid& grid, const RobotDescription& robot, Rng& rng, double clearance_m,
                         bool unknown_as_solid) {
   robot.validate();
   require(std::isfinite(clearance_m) && clearance_m >= 0.0, "clearance_m", ">= 0 metres", clearance_m);

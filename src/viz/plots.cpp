@@ -83,7 +83,22 @@ cv::Scalar series_color(int index) {
   return kColours[static_cast<std::size_t>(std::max(0, index)) % 10];
 }
 
-cv::Mat render_line_plot(const LinePlot& plot) {
+namespace {
+
+// The data ranges of a plot (x from at most 0, y from 0, both out to their last tick) and the
+// pixel rectangle they map onto.
+struct PlotFrame {
+  double x_lo = 0.0, x_hi = 1.0, y_hi = 1.0;
+  std::vector<double> x_ticks, y_ticks;
+  cv::Rect area;
+
+  int px(double x) const { return area.x + static_cast<int>(std::lround((x - x_lo) / (x_hi - x_lo) * area.width)); }
+  int py(double y) const { return area.y + area.height - static_cast<int>(std::lround(y / y_hi * area.height)); }
+};
+
+constexpr int kLeftMargin = 90, kRightMargin = 30, kTopMargin = 50, kBottomMargin = 70;
+
+PlotFrame plot_frame(const LinePlot& plot) {
   double x_lo = std::numeric_limits<double>::infinity(), x_hi = -x_lo, y_hi = 0.0;
   for (const PlotSeries& s : plot.series) {
     const auto n = s.x.size();
@@ -100,85 +115,108 @@ cv::Mat render_line_plot(const LinePlot& plot) {
   x_lo = std::min(x_lo, 0.0);
   if (!(x_hi > x_lo)) x_hi = x_lo + 1.0;
   if (!(y_hi > 0.0)) y_hi = 1.0;
-  const std::vector<double> xt = nice_ticks(x_lo, x_hi, 8);
-  const std::vector<double> yt = nice_ticks(0.0, y_hi * 1.02, 6);
-  x_hi = std::max(x_hi, xt.back());
-  y_hi = std::max(y_hi, yt.back());
+  PlotFrame f;
+  f.x_ticks = nice_ticks(x_lo, x_hi, 8);
+  f.y_ticks = nice_ticks(0.0, y_hi * 1.02, 6);
+  f.x_lo = x_lo;
+  f.x_hi = std::max(x_hi, f.x_ticks.back());
+  f.y_hi = std::max(y_hi, f.y_ticks.back());
+  f.area = cv::Rect(kLeftMargin, kTopMargin, plot.width_px - kLeftMargin - kRightMargin,
+                    plot.height_px - kTopMargin - kBottomMargin);
+  return f;
+}
 
-  cv::Mat img(plot.height_px, plot.width_px, CV_8UC3, cv::Scalar(255, 255, 255));
-  const int left = 90, right = 30, top = 50, bottom = 70;
-  const cv::Rect area(left, top, plot.width_px - left - right, plot.height_px - top - bottom);
-  auto px = [&](double x) { return area.x + static_cast<int>(std::lround((x - x_lo) / (x_hi - x_lo) * area.width)); };
-  auto py = [&](double y) { return area.y + area.height - static_cast<int>(std::lround(y / y_hi * area.height)); };
-
-  const double x_step = xt.size() > 1 ? xt[1] - xt[0] : 1.0, y_step = yt.size() > 1 ? yt[1] - yt[0] : 1.0;
-  for (const double v : xt) {
-    const int x = px(v);
+// Grid lines, tick marks and tick labels on both axes.
+void draw_ticks(cv::Mat& img, const PlotFrame& f) {
+  const cv::Rect& area = f.area;
+  const double x_step = f.x_ticks.size() > 1 ? f.x_ticks[1] - f.x_ticks[0] : 1.0;
+  const double y_step = f.y_ticks.size() > 1 ? f.y_ticks[1] - f.y_ticks[0] : 1.0;
+  for (const double v : f.x_ticks) {
+    const int x = f.px(v);
     cv::line(img, {x, area.y}, {x, area.y + area.height}, kGrid, 1);
     cv::line(img, {x, area.y + area.height}, {x, area.y + area.height + 6}, kAxis, 1);
     const std::string label = tick_label(v, x_step);
     put_text(img, label, {x - text_size(label, 0.5).width / 2, area.y + area.height + 24}, 0.5, kBlack);
   }
-  for (const double v : yt) {
-    const int y = py(v);
+  for (const double v : f.y_ticks) {
+    const int y = f.py(v);
     cv::line(img, {area.x, y}, {area.x + area.width, y}, kGrid, 1);
     cv::line(img, {area.x - 6, y}, {area.x, y}, kAxis, 1);
     const std::string label = tick_label(v, y_step);
     put_text(img, label, {area.x - 10 - text_size(label, 0.5).width, y + 5}, 0.5, kBlack);
   }
+}
 
-  // Bands first, blended, so no curve hides under another method's spread.
-  for (std::size_t k = 0; k < plot.series.size(); ++k) {
-    const PlotSeries& s = plot.series[k];
+// Bands first, blended, so no curve hides under another method's spread; then the mean curves.
+void draw_series(cv::Mat& img, const PlotFrame& f, const std::vector<PlotSeries>& series) {
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const PlotSeries& s = series[k];
     if (s.y_low.empty() || s.y_high.empty() || s.x.size() < 2) continue;
     std::vector<cv::Point> poly;
     poly.reserve(2 * s.x.size());
-    for (std::size_t i = 0; i < s.x.size(); ++i) poly.emplace_back(px(s.x[i]), py(s.y_high[i]));
-    for (std::size_t i = s.x.size(); i-- > 0;) poly.emplace_back(px(s.x[i]), py(s.y_low[i]));
+    for (std::size_t i = 0; i < s.x.size(); ++i) poly.emplace_back(f.px(s.x[i]), f.py(s.y_high[i]));
+    for (std::size_t i = s.x.size(); i-- > 0;) poly.emplace_back(f.px(s.x[i]), f.py(s.y_low[i]));
     cv::Mat layer = img.clone();
     cv::fillPoly(layer, std::vector<std::vector<cv::Point>>{poly}, series_color(static_cast<int>(k)), cv::LINE_AA);
     cv::addWeighted(layer, 0.12, img, 0.88, 0.0, img);  // light: five overlapping bands stay readable
   }
-  for (std::size_t k = 0; k < plot.series.size(); ++k) {
-    const PlotSeries& s = plot.series[k];
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const PlotSeries& s = series[k];
     std::vector<cv::Point> line;
     line.reserve(s.x.size());
-    for (std::size_t i = 0; i < s.x.size(); ++i) line.emplace_back(px(s.x[i]), py(s.y_mean[i]));
+    for (std::size_t i = 0; i < s.x.size(); ++i) line.emplace_back(f.px(s.x[i]), f.py(s.y_mean[i]));
     if (line.size() >= 2) cv::polylines(img, line, false, series_color(static_cast<int>(k)), 2, cv::LINE_AA);
   }
-  cv::rectangle(img, area, kAxis, 1);
+}
 
-  double title_scale = 0.7;  // shrink a long title until it fits rather than clip it
-  while (title_scale > 0.35 && text_size(plot.title, title_scale, 2).width > plot.width_px - left / 2 - 10) title_scale -= 0.05;
-  put_text(img, plot.title, {left / 2, 32}, title_scale, kBlack, 2);
+// The title (shrunk until it fits rather than clipped), the x label and the vertical y label.
+void draw_labels(cv::Mat& img, const PlotFrame& f, const LinePlot& plot) {
+  const cv::Rect& area = f.area;
+  double title_scale = 0.7;
+  while (title_scale > 0.35 && text_size(plot.title, title_scale, 2).width > plot.width_px - kLeftMargin / 2 - 10)
+    title_scale -= 0.05;
+  put_text(img, plot.title, {kLeftMargin / 2, 32}, title_scale, kBlack, 2);
   put_text(img, plot.x_label, {area.x + area.width / 2 - text_size(plot.x_label, 0.6).width / 2, plot.height_px - 20}, 0.6,
            kBlack);
-  {
-    // Vertical y label: draw horizontally, rotate 90 degrees, paste at the left edge.
-    const cv::Size ts = text_size(plot.y_label, 0.6);
-    cv::Mat label(ts.height + 10, ts.width + 4, CV_8UC3, cv::Scalar(255, 255, 255));
-    put_text(label, plot.y_label, {2, ts.height + 3}, 0.6, kBlack);
-    cv::rotate(label, label, cv::ROTATE_90_COUNTERCLOCKWISE);
-    const int y0 = std::max(0, area.y + area.height / 2 - label.rows / 2);
-    if (label.cols + 8 <= img.cols && y0 + label.rows <= img.rows) label.copyTo(img(cv::Rect(8, y0, label.cols, label.rows)));
-  }
+  // Vertical y label: draw horizontally, rotate 90 degrees, paste at the left edge.
+  const cv::Size ts = text_size(plot.y_label, 0.6);
+  cv::Mat label(ts.height + 10, ts.width + 4, CV_8UC3, cv::Scalar(255, 255, 255));
+  put_text(label, plot.y_label, {2, ts.height + 3}, 0.6, kBlack);
+  cv::rotate(label, label, cv::ROTATE_90_COUNTERCLOCKWISE);
+  const int y0 = std::max(0, area.y + area.height / 2 - label.rows / 2);
+  if (label.cols + 8 <= img.cols && y0 + label.rows <= img.rows) label.copyTo(img(cv::Rect(8, y0, label.cols, label.rows)));
+}
 
+// A boxed key of the series' colours and labels, upper left or bottom right of the plot area.
+void draw_legend(cv::Mat& img, const PlotFrame& f, const LinePlot& plot) {
+  if (plot.series.empty()) return;
+  const cv::Rect& area = f.area;
   int legend_w = 0;
   for (const PlotSeries& s : plot.series) legend_w = std::max(legend_w, text_size(s.label, 0.55).width);
-  if (!plot.series.empty()) {
-    const int row_h = 24;
-    const int box_w = legend_w + 60, box_h = row_h * static_cast<int>(plot.series.size()) + 10;
-    const cv::Rect box = plot.legend_bottom_right
-                             ? cv::Rect(area.x + area.width - 12 - box_w, area.y + area.height - 12 - box_h, box_w, box_h)
-                             : cv::Rect(area.x + 12, area.y + 12, box_w, box_h);
-    cv::rectangle(img, box, cv::Scalar(255, 255, 255), cv::FILLED);
-    cv::rectangle(img, box, kAxis, 1);
-    for (std::size_t k = 0; k < plot.series.size(); ++k) {
-      const int y = box.y + 18 + row_h * static_cast<int>(k);
-      cv::line(img, {box.x + 10, y - 5}, {box.x + 40, y - 5}, series_color(static_cast<int>(k)), 3, cv::LINE_AA);
-      put_text(img, plot.series[k].label, {box.x + 48, y}, 0.55, kBlack);
-    }
+  const int row_h = 24;
+  const int box_w = legend_w + 60, box_h = row_h * static_cast<int>(plot.series.size()) + 10;
+  const cv::Rect box = plot.legend_bottom_right
+                           ? cv::Rect(area.x + area.width - 12 - box_w, area.y + area.height - 12 - box_h, box_w, box_h)
+                           : cv::Rect(area.x + 12, area.y + 12, box_w, box_h);
+  cv::rectangle(img, box, cv::Scalar(255, 255, 255), cv::FILLED);
+  cv::rectangle(img, box, kAxis, 1);
+  for (std::size_t k = 0; k < plot.series.size(); ++k) {
+    const int y = box.y + 18 + row_h * static_cast<int>(k);
+    cv::line(img, {box.x + 10, y - 5}, {box.x + 40, y - 5}, series_color(static_cast<int>(k)), 3, cv::LINE_AA);
+    put_text(img, plot.series[k].label, {box.x + 48, y}, 0.55, kBlack);
   }
+}
+
+}  // namespace
+
+cv::Mat render_line_plot(const LinePlot& plot) {
+  const PlotFrame frame = plot_frame(plot);
+  cv::Mat img(plot.height_px, plot.width_px, CV_8UC3, cv::Scalar(255, 255, 255));
+  draw_ticks(img, frame);
+  draw_series(img, frame, plot.series);
+  cv::rectangle(img, frame.area, kAxis, 1);
+  draw_labels(img, frame, plot);
+  draw_legend(img, frame, plot);
   return img;
 }
 

@@ -1,6 +1,6 @@
 // Runs the built fhdrl_bench: SIGKILL midway and rerun must leave every trial exactly once; shards
-// merged through the app give the same trials.
-#include <fhdrl/exploration/benchmark.hpp>
+// merged through the app give the same trials; the exit status follows apps/app_common.hpp.
+#include <fhdrl/benchmark/trials_csv.hpp>
 #include <fhdrl/io/atomic_file.hpp>
 
 #include "apps/app_runner.hpp"
@@ -134,6 +134,32 @@ TEST_F(BenchApp, ShardsMergeIntoTheWholeRun) {
   // Bad arguments are reported, not crashed on.
   EXPECT_EQ(wait_exit(spawn({"--maps", scenario1(), "--shard", "3/2", "--out", m}, (dir_ / "bad.log").string())), 1);
   EXPECT_NE(read_file((dir_ / "bad.log").string()).find("--shard"), std::string::npos);
+}
+
+TEST_F(BenchApp, HelpEndsWithTheExitCodes) {
+  const test::AppRun help = test::run_app("fhdrl_bench", "--help");
+  EXPECT_EQ(help.status, 0) << help.output;
+  const auto at = help.output.find("Exit status: 0 done");
+  ASSERT_NE(at, std::string::npos) << help.output;
+  EXPECT_NE(help.output.find("2 it ran but some trial did not complete", at), std::string::npos) << help.output;
+  EXPECT_NE(help.output.find("3 internal error", at), std::string::npos) << help.output;
+  EXPECT_GT(at, help.output.find("--out")) << "the exit codes end the help";
+}
+
+TEST_F(BenchApp, ExitStatusIsTwoForFailedTrialsAndOneForBadInput) {
+  // A missing actor makes every fh-td3 trial a failed row: the run itself goes on and says so.
+  const std::string out = (dir_ / "failing").string(), log = (dir_ / "failing.log").string();
+  EXPECT_EQ(wait_exit(spawn({"--maps", scenario1(), "--methods", "fh-td3", "--seeds", "1", "--jobs", "1", "--weights",
+                             (dir_ / "missing.safetensors").string(), "--no-figures", "--out", out},
+                            log)),
+            2)
+      << read_file(log);
+  ASSERT_EQ(read_trials_csv(out + "/trials.csv").size(), 1u);
+  EXPECT_TRUE(read_trials_csv(out + "/trials.csv")[0].failed);
+  const std::string bad_log = (dir_ / "bad_method.log").string();
+  EXPECT_EQ(wait_exit(spawn({"--maps", scenario1(), "--methods", "fastest", "--out", out}, bad_log)), 1);
+  EXPECT_NE(read_file(bad_log).find("fhdrl_bench: error: "), std::string::npos) << read_file(bad_log);
+  EXPECT_NE(read_file(bad_log).find("--methods"), std::string::npos) << read_file(bad_log);
 }
 
 }  // namespace

@@ -61,16 +61,32 @@ TEST(TrainApp, CorruptWeightsAndBadOptionsFailNamingTheProblem) {
   const std::string bad = (fs::path(::testing::TempDir()) / "corrupt.safetensors").string();
   std::ofstream(bad) << "this is not a safetensors file";
   test::AppRun r = run("--eval " + bad);
-  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(r.status, 1) << "bad input exits 1";
   EXPECT_NE(r.output.find("corrupt.safetensors"), std::string::npos) << r.output;
   r = run("--eval-baseline sideways");
-  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(r.status, 1);
   r = run("--eval " + shipped_weights() + " --lidar-noise 2");
-  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.output.find("--lidar-noise"), std::string::npos) << r.output;
   r = run("--steps 10");
-  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.output.find("--out"), std::string::npos) << r.output;
+  const std::string typo = (fs::path(::testing::TempDir()) / "typo_td3.yaml").string();
+  std::ofstream(typo) << "training:\n  total_stepz: 10\n";
+  r = run("--config " + typo + " --out " + (fs::path(::testing::TempDir()) / "typo.safetensors").string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("training.total_stepz"), std::string::npos) << r.output;
+  r = run("--resume " + (fs::path(::testing::TempDir()) / "no_such_checkpoint").string() + " --out " +
+          (fs::path(::testing::TempDir()) / "resumed.safetensors").string());
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.output.find("no_such_checkpoint"), std::string::npos) << r.output;
+}
+
+TEST(TrainApp, HelpEndsWithTheExitCodes) {
+  const test::AppRun r = run("--help");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("Exit status: 0"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("3 internal error"), std::string::npos) << r.output;
 }
 
 }  // namespace

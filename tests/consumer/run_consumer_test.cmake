@@ -1,22 +1,50 @@
-# Installs the fhdrl build tree into a scratch prefix, then configures, builds and runs a tiny
-# project that does find_package(fhdrl REQUIRED) against it.
+# Installs the fhdrl build tree into a scratch prefix, then builds the README's "Using the library"
+# example (its CMake and C++ blocks, as they stand) with find_package(fhdrl) against it, and runs
+# it on scenario I: it must find a goal and complete the exploration.
 file(REMOVE_RECURSE ${WORK_DIR})
 execute_process(COMMAND ${CMAKE_COMMAND} --install ${FHDRL_BUILD_DIR} --prefix ${WORK_DIR}/prefix
                 RESULT_VARIABLE rc OUTPUT_QUIET)
 if(rc)
   message(FATAL_ERROR "install failed: ${rc}")
 endif()
+
+# The fenced block after each marker line of the README.
+file(READ ${README} readme)
+function(readme_block marker out_var)
+  string(FIND "${readme}" "<!-- consumer-example:${marker} -->" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "README.md has no <!-- consumer-example:${marker} --> block")
+  endif()
+  string(SUBSTRING "${readme}" ${at} -1 rest)
+  string(FIND "${rest}" "```" open)
+  string(SUBSTRING "${rest}" ${open} -1 rest)
+  string(FIND "${rest}" "\n" line_end)
+  math(EXPR body_start "${line_end} + 1")
+  string(SUBSTRING "${rest}" ${body_start} -1 rest)
+  string(FIND "${rest}" "```" close)
+  string(SUBSTRING "${rest}" 0 ${close} body)
+  set(${out_var} "${body}" PARENT_SCOPE)
+endfunction()
+readme_block(cmake cmake_block)
+readme_block(cpp cpp_block)
+file(MAKE_DIRECTORY ${WORK_DIR}/build)
+file(WRITE ${WORK_DIR}/build/readme.cmake "${cmake_block}")
+file(WRITE ${WORK_DIR}/build/main.cpp "${cpp_block}")
+
 execute_process(COMMAND ${CMAKE_COMMAND} -S ${CONSUMER_SOURCE_DIR} -B ${WORK_DIR}/build -G Ninja
-                        -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix RESULT_VARIABLE rc)
+                        -DCMAKE_PREFIX_PATH=${WORK_DIR}/prefix -DCMAKE_BUILD_TYPE=Release RESULT_VARIABLE rc)
 if(rc)
   message(FATAL_ERROR "consumer configure failed: ${rc}")
 endif()
 execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK_DIR}/build RESULT_VARIABLE rc)
 if(rc)
-  message(FATAL_ERROR "consumer build failed: ${rc}")
+  message(FATAL_ERROR "consumer build of the README example failed: ${rc}")
 endif()
-execute_process(COMMAND ${WORK_DIR}/build/consumer RESULT_VARIABLE rc OUTPUT_VARIABLE out)
-message(STATUS "consumer says: ${out}")
+execute_process(COMMAND ${WORK_DIR}/build/my_robot ${MAP} RESULT_VARIABLE rc OUTPUT_VARIABLE out)
+message(STATUS "the README example says: ${out}")
 if(rc)
-  message(FATAL_ERROR "consumer run failed: ${rc}")
+  message(FATAL_ERROR "the README example failed on ${MAP}: ${rc}")
+endif()
+if(NOT out MATCHES "[0-9]+ frontiers" OR NOT out MATCHES "no_frontiers: ")
+  message(FATAL_ERROR "the README example printed no frontier count or did not complete: ${out}")
 endif()

@@ -1,12 +1,17 @@
 #include <fhdrl/core/ascii_grid.hpp>
 #include <fhdrl/core/error.hpp>
 #include <fhdrl/core/grid_geometry.hpp>
+#include <fhdrl/core/grid_line.hpp>
+#include <fhdrl/core/robot_description.hpp>
 #include <fhdrl/core/rng.hpp>
+#include <fhdrl/core/text.hpp>
 #include <fhdrl/core/types.hpp>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 namespace fhdrl {
 namespace {
@@ -131,6 +136,89 @@ TEST(PoseText, ParsesXYYawAndRejectsEverythingElse) {
     } catch (const ParameterError& e) {
       EXPECT_EQ(e.field(), "--start");
     }
+  }
+}
+
+TEST(GridRay, VisitsTheCellsARayCrossesInOrderWithTiesInY) {
+  // From (0.5, 0.5) towards (+2, +1): boundaries x = 1, 2 at t = 0.25, 0.75; y = 1 at t = 0.5.
+  GridRay ray = GridRay::in_cells(0.5, 0.5, 2.0, 1.0);
+  std::vector<Cell> cells{ray.cell};
+  std::vector<double> entered;
+  while (ray.exit_t() <= 1.0) {
+    entered.push_back(ray.exit_t());
+    ray.advance();
+    cells.push_back(ray.cell);
+  }
+  EXPECT_EQ(cells, (std::vector<Cell>{{0, 0}, {1, 0}, {1, 1}, {2, 1}}));
+  EXPECT_EQ(entered, (std::vector<double>{0.25, 0.5, 0.75}));
+  // Exactly through the corner (1, 1): both boundaries at t = 0.5, and y goes first.
+  GridRay diagonal = GridRay::in_cells(0.5, 0.5, 1.0, 1.0);
+  EXPECT_EQ(diagonal.t_x, diagonal.t_y);
+  EXPECT_EQ(diagonal.advance(), 0);
+  EXPECT_EQ(diagonal.cell, (Cell{0, 1}));
+  EXPECT_EQ(diagonal.advance(), 1);
+  EXPECT_EQ(diagonal.cell, (Cell{1, 1}));
+  // A ray along -x never steps in y and its y boundary is never reached.
+  GridRay left = GridRay::in_cells(2.25, 0.5, -1.0, 0.0);
+  EXPECT_EQ(left.step_y, 0);
+  EXPECT_DOUBLE_EQ(left.exit_t(), 0.25);
+  left.advance();
+  left.advance();
+  EXPECT_EQ(left.cell, (Cell{0, 0}));
+}
+
+TEST(GridRay, MetresAndCellsAgreeOnAGridWithAnOrigin) {
+  GridGeometry g;
+  g.resolution = 0.1;
+  g.origin = Vec2(-1.0, 2.0);
+  g.width = g.height = 50;
+  const Vec2 from(-0.73, 2.41), dir = Vec2(0.8, -0.6);
+  GridRay metres = GridRay::in_metres(g, from.x(), from.y(), dir.x(), dir.y(), g.cell_of(from));
+  GridRay cells = GridRay::in_cells((from.x() - g.origin.x()) / g.resolution, (from.y() - g.origin.y()) / g.resolution,
+                                    dir.x(), dir.y());
+  EXPECT_EQ(metres.cell, cells.cell);
+  for (int k = 0; k < 20; ++k) {
+    EXPECT_NEAR(metres.exit_t(), cells.exit_t() * g.resolution, 1e-9) << k;
+    metres.advance();
+    cells.advance();
+    EXPECT_EQ(metres.cell, cells.cell) << k;
+  }
+}
+
+TEST(WalkBresenham, VisitsBothEndsAndStopsWhenAsked) {
+  std::vector<Cell> line;
+  EXPECT_TRUE(walk_bresenham(Cell{0, 0}, Cell{4, 2}, [&](Cell c) {
+    line.push_back(c);
+    return true;
+  }));
+  // By hand: err starts at dx + dy = 2; each step moves x while 2·err >= dy, y while 2·err <= dx.
+  EXPECT_EQ(line, (std::vector<Cell>{{0, 0}, {1, 1}, {2, 1}, {3, 2}, {4, 2}}));
+  int visited = 0;
+  EXPECT_FALSE(walk_bresenham(Cell{3, 3}, Cell{3, -3}, [&](Cell c) { return ++visited, c.y > 1; }));
+  EXPECT_EQ(visited, 3);  // (3,3), (3,2), (3,1) — stopped there
+}
+
+TEST(Text, FormatsJoinsAndSplits) {
+  EXPECT_EQ(format_fixed(3.14159, 2), "3.14");
+  EXPECT_EQ(format_general(0.5), "0.5");
+  EXPECT_EQ(format_general(1.0 / 3.0, 3), "0.333");
+  EXPECT_EQ(join({"a", "b", "c"}, ", "), "a, b, c");
+  EXPECT_EQ(join({}, ", "), "");
+  EXPECT_EQ(split("a,,b", ','), (std::vector<std::string>{"a", "", "b"}));
+  EXPECT_EQ(split_nonempty("a,,b,", ','), (std::vector<std::string>{"a", "b"}));
+  EXPECT_TRUE(split("", ',').empty());
+}
+
+TEST(RobotDescription, FootprintMustHoldTheBox) {
+  RobotDescription r;
+  EXPECT_NEAR(r.circumscribed_radius(), 0.5 * std::hypot(0.281, 0.306), 1e-12);
+  EXPECT_NO_THROW(r.validate());
+  r.footprint_radius = 0.19;
+  try {
+    r.validate();
+    FAIL() << "a footprint disc smaller than the body must be refused";
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.field(), "robot.footprint_radius");
   }
 }
 

@@ -2,10 +2,12 @@
 #include <fhdrl/exploration/exploration_config.hpp>
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 namespace fhdrl {
 namespace {
@@ -16,59 +18,117 @@ std::string write_temp(const std::string& name, const std::string& text) {
   return path.string();
 }
 
-TEST(ExplorationConfig, ShippedDefaultsFileEqualsCompiledDefaults) {
-  // configs/default.yaml documents every key; loading it over a config with every field moved
-  // away from its default must bring back exactly the compiled defaults.
+// Every scalar of a YAML mapping under its dotted path: {a: {b: 1}} -> "a.b" = "1".
+void flatten(const YAML::Node& node, const std::string& prefix, std::map<std::string, std::string>& out) {
+  for (const auto& entry : node) {
+    const std::string key = prefix + entry.first.as<std::string>();
+    if (entry.second.IsMap()) {
+      flatten(entry.second, key + ".", out);
+    } else {
+      out[key] = entry.second.as<std::string>();
+    }
+  }
+}
+
+TEST(ExplorationConfig, ShippedDefaultsFileStatesEveryFieldAtItsCompiledDefault) {
   const std::string path = std::string(std::getenv("FHDRL_DATA_DIR")) + "/../configs/default.yaml";
-  ExplorationConfig shifted;
-  shifted.sim.lidar.range_max = 9.0;
-  shifted.heuristic.gamma = 0.1;
-  shifted.loop.hysteresis = 0.9;
-  shifted.inflation.inscribed_radius = 0.3;
-  shifted.inflation.inflation_radius = 0.8;
-  shifted.frontier.max_wall_contact_fraction = 1.0;
-  shifted.selector = "nf";
-  shifted.mapper = "octomap";
-  shifted.sim.obstacles.motion = DynamicObstaclesConfig::Motion::Patrol;
-  shifted.td3.goal_mode = Td3ControllerConfig::GoalMode::Frontier;
-  shifted.td3.lookahead = 2.0;
-  shifted.td3.safety_filter = false;
-  shifted.td3.collision.robot_radius = 0.3;
-  const ExplorationConfig loaded = load_exploration_config(path, shifted);
-  const ExplorationConfig defaults;
-  EXPECT_EQ(loaded.sim.lidar.range_max, defaults.sim.lidar.range_max);
-  EXPECT_EQ(loaded.heuristic.gamma, defaults.heuristic.gamma);
-  EXPECT_EQ(loaded.heuristic.alpha, defaults.heuristic.alpha);
-  EXPECT_EQ(loaded.heuristic.beta, defaults.heuristic.beta);
-  EXPECT_EQ(loaded.loop.hysteresis, defaults.loop.hysteresis);
-  EXPECT_EQ(loaded.inflation.inscribed_radius, defaults.inflation.inscribed_radius);
-  EXPECT_EQ(loaded.inflation.inflation_radius, defaults.inflation.inflation_radius);
-  EXPECT_EQ(loaded.frontier.max_wall_contact_fraction, defaults.frontier.max_wall_contact_fraction);
-  EXPECT_EQ(loaded.selector, defaults.selector);
-  EXPECT_EQ(loaded.mapper, defaults.mapper);
-  EXPECT_EQ(loaded.sim.obstacles.motion, defaults.sim.obstacles.motion);
-  EXPECT_EQ(loaded.loop.time_limit_s, defaults.loop.time_limit_s);
-  EXPECT_EQ(loaded.td3.goal_mode, defaults.td3.goal_mode);
-  EXPECT_EQ(loaded.td3.lookahead, defaults.td3.lookahead);
-  EXPECT_EQ(loaded.td3.safety_filter, defaults.td3.safety_filter);
-  EXPECT_EQ(loaded.td3.collision.robot_radius, defaults.td3.collision.robot_radius);
-  EXPECT_EQ(loaded.td3.dynamic_shield.enabled, defaults.td3.dynamic_shield.enabled);
-  EXPECT_EQ(loaded.td3.dynamic_shield.horizon_s, defaults.td3.dynamic_shield.horizon_s);
-  EXPECT_EQ(loaded.td3.dynamic_shield.margin, defaults.td3.dynamic_shield.margin);
-  EXPECT_EQ(loaded.td3.dynamic_shield.reverse_steps, defaults.td3.dynamic_shield.reverse_steps);
-  EXPECT_EQ(loaded.td3.dynamic_shield.tracker.max_blob_width, defaults.td3.dynamic_shield.tracker.max_blob_width);
-  EXPECT_EQ(loaded.td3.dynamic_shield.tracker.min_speed, defaults.td3.dynamic_shield.tracker.min_speed);
+  std::map<std::string, std::string> in_file;
+  flatten(YAML::LoadFile(path), "", in_file);
+  const auto compiled = exploration_config_fields(ExplorationConfig{});
+  const auto loaded = exploration_config_fields(load_exploration_config(path));
+  ASSERT_EQ(loaded.size(), compiled.size());
+  for (std::size_t i = 0; i < compiled.size(); ++i) {
+    const auto& [key, value] = compiled[i];
+    EXPECT_TRUE(in_file.count(key)) << "configs/default.yaml does not state " << key;
+    EXPECT_EQ(loaded[i].first, key);
+    EXPECT_EQ(loaded[i].second, value) << key << " in configs/default.yaml differs from the compiled default";
+  }
+  EXPECT_EQ(in_file.size(), compiled.size()) << "the file states a key twice or a key that is no field";
+}
+
+TEST(ExplorationConfig, EveryFieldHasItsOwnKey) {
+  // Each key, written alone with another value, changes exactly one field: a key wired to the
+  // wrong field, to two, or to none fails here.
+  const auto defaults = exploration_config_fields(ExplorationConfig{});
+  int moved = 0;
+  for (const auto& [key, value] : defaults) {
+    // The numbers become other numbers, the flags flip; names (enums, backends) stay.
+    std::string other = value == "true" ? "false" : value == "false" ? "true" : "";
+    char* end = nullptr;
+    const double number = std::strtod(value.c_str(), &end);
+    const bool integer = value.find_first_not_of("-0123456789") == std::string::npos;
+    if (other.empty() && end && *end == '\0' && !value.empty())
+      other = integer ? std::to_string(std::stol(value) + 1) : std::to_string(number + 1.0);
+    if (other.empty()) continue;
+    const std::string one = write_temp("one_key.yaml", "");
+    // One key at a time: nested keys become nested mappings.
+    std::string yaml, indent;
+    std::string rest = key;
+    for (std::size_t dot; (dot = rest.find('.')) != std::string::npos; rest = rest.substr(dot + 1)) {
+      yaml += indent + rest.substr(0, dot) + ":\n";
+      indent += "  ";
+    }
+    yaml += indent + rest + ": " + other + "\n";
+    std::ofstream(one) << yaml;
+    ExplorationConfig changed;
+    try {
+      changed = read_exploration_keys(one);
+    } catch (const Error& e) {
+      FAIL() << key << ": " << e.what();
+    }
+    const auto after = exploration_config_fields(changed);
+    int differing = 0;
+    for (std::size_t i = 0; i < after.size(); ++i) differing += after[i].second != defaults[i].second;
+    EXPECT_EQ(differing, 1) << key << " changed " << differing << " fields";
+    ++moved;
+  }
+  EXPECT_GT(moved, 100);
+}
+
+TEST(ExplorationConfig, TheRobotFillsWhatItImpliesAndPartsMustAgree) {
+  const ExplorationConfig big = load_exploration_config(write_temp("big.yaml", "robot:\n  footprint_radius: 0.3\n  max_v: 0.5\n"));
+  EXPECT_DOUBLE_EQ(big.inflation.inscribed_radius, 0.3);
+  EXPECT_DOUBLE_EQ(big.controller.inscribed_radius, 0.3);
+  EXPECT_DOUBLE_EQ(big.controller.collision.robot_radius, 0.3);
+  EXPECT_DOUBLE_EQ(big.td3.collision.robot_radius, 0.3 + kTd3SafetyRadiusMargin);
+  EXPECT_DOUBLE_EQ(big.td3.dynamic_shield.robot_radius, 0.3);
+  EXPECT_DOUBLE_EQ(big.controller.max_linear_vel, 0.5);
+  // Changing the inflation alone carries over to the controller's copy of it.
+  const ExplorationConfig steep = load_exploration_config(write_temp("steep.yaml", "inflation:\n  cost_scaling_factor: 5.0\n"));
+  EXPECT_DOUBLE_EQ(steep.controller.inflation_cost_scaling_factor, 5.0);
+  // Stating both, differently, is refused with both names.
+  const std::string clash = write_temp("clash.yaml", "inflation:\n  cost_scaling_factor: 5.0\ncontroller:\n  inflation_cost_scaling_factor: 3.0\n");
+  try {
+    load_exploration_config(clash);
+    FAIL() << "disagreeing cost scaling factors must be refused";
+  } catch (const FormatError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("controller.inflation_cost_scaling_factor"), std::string::npos) << what;
+    EXPECT_NE(what.find("inflation.cost_scaling_factor"), std::string::npos) << what;
+    EXPECT_NE(what.find("clash.yaml"), std::string::npos) << what;
+  }
+  ExplorationConfig fast;
+  fast.controller.max_linear_vel = 0.4;
+  try {
+    fast.validate();
+    FAIL() << "a controller faster than the robot must be refused";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("robot.max_v"), std::string::npos) << e.what();
+  }
+  ExplorationConfig thin;
+  thin.sim.robot.footprint_radius = 0.15;  // smaller than the 0.281 x 0.306 box
+  EXPECT_THROW(thin.sim.robot.validate(), ParameterError);
 }
 
 TEST(ExplorationConfig, Td3ControllerSection) {
-  const std::string good = write_temp("td3.yaml", "td3_controller:\n  goal_mode: frontier\n  safety_radius: 0.25\n");
+  const std::string good = write_temp("td3.yaml", "td3_controller:\n  goal_mode: frontier\n  collision:\n    robot_radius: 0.25\n");
   const ExplorationConfig c = load_exploration_config(good);
   EXPECT_EQ(c.td3.goal_mode, Td3ControllerConfig::GoalMode::Frontier);
   EXPECT_DOUBLE_EQ(c.td3.collision.robot_radius, 0.25);
   const std::string shield = write_temp("td3_shield.yaml",
-                                        "td3_controller:\n  dynamic_shield: false\n  shield_horizon_s: 1.5\n"
-                                        "  shield_margin: 0.1\n  shield_reverse_steps: 2\n"
-                                        "  tracker_max_blob_width: 0.6\n  tracker_min_speed: 0.1\n");
+                                        "td3_controller:\n  dynamic_shield:\n    enabled: false\n    horizon_s: 1.5\n"
+                                        "    margin: 0.1\n    reverse_steps: 2\n"
+                                        "    tracker: {max_blob_width: 0.6, min_speed: 0.1}\n");
   const ExplorationConfig s = load_exploration_config(shield);
   EXPECT_FALSE(s.td3.dynamic_shield.enabled);
   EXPECT_DOUBLE_EQ(s.td3.dynamic_shield.horizon_s, 1.5);
@@ -76,7 +136,7 @@ TEST(ExplorationConfig, Td3ControllerSection) {
   EXPECT_EQ(s.td3.dynamic_shield.reverse_steps, 2);
   EXPECT_DOUBLE_EQ(s.td3.dynamic_shield.tracker.max_blob_width, 0.6);
   EXPECT_DOUBLE_EQ(s.td3.dynamic_shield.tracker.min_speed, 0.1);
-  const std::string no_horizon = write_temp("td3_shield_bad.yaml", "td3_controller:\n  shield_horizon_s: 0\n");
+  const std::string no_horizon = write_temp("td3_shield_bad.yaml", "td3_controller:\n  dynamic_shield: {horizon_s: 0}\n");
   try {
     load_exploration_config(no_horizon);
     FAIL() << "a zero shield horizon must be refused";

@@ -56,7 +56,7 @@ TEST(ExplorationTrial, TwoRoomsCompleteWithoutCollision) {
     config.selector = selector;
     ExplorationTrial trial(world, config, {1.0, 2.0, 0.0}, 1);
     const TrialResult& r = trial.run();
-    EXPECT_TRUE(r.completed) << selector << ": " << r.end_reason;
+    EXPECT_TRUE(r.completed) << selector << ": " << to_string(r.end_reason);
     EXPECT_GE(r.exploration_rate, 97.0) << selector;
     EXPECT_EQ(r.collisions, 0) << selector;
     EXPECT_GE(r.goals, 1) << selector;
@@ -98,7 +98,7 @@ TEST(ExplorationTrial, ScenarioOneCompletes) {
   }
 }
 
-// --- the failure modes explore_lite users reported (REFERENCE.md) ---
+// --- the failure modes explore_lite users reported (docs/design/references.md, "explore_lite failure modes") ---
 
 TEST(FailureModes, UnreachableFrontierBehindNarrowGapEndsTheRun) {
   // The lidar sees through a 0.3 m gap into a second room the robot cannot enter: the frontier
@@ -106,7 +106,7 @@ TEST(FailureModes, UnreachableFrontierBehindNarrowGapEndsTheRun) {
   const OccupancyGrid world = make_world(6.0, 3.0, {{2.9, 0.0, 3.1, 1.35}, {2.9, 1.65, 3.1, 3.0}});
   ExplorationTrial trial(world, fast_config(), {1.5, 1.5, 0.0}, 1);
   const TrialResult& r = trial.run();
-  EXPECT_TRUE(r.completed) << r.end_reason;
+  EXPECT_TRUE(r.completed) << to_string(r.end_reason);
   EXPECT_GE(r.exploration_rate, 97.0);
   EXPECT_EQ(r.collisions, 0);
   EXPECT_LT(r.time_s, 300.0) << "it must not keep trying the gap";
@@ -194,7 +194,7 @@ TEST(FailureModes, StuckRobotRecoversThenBlacklistsThenEnds) {
   const TrialResult& r = trial.run();
   EXPECT_GE(r.recoveries, 1) << "the progress monitor triggers recoveries";
   EXPECT_GE(r.blacklisted, 1) << "then the stalled goal is given up";
-  EXPECT_TRUE(r.completed) << "and the run ends instead of waiting for the time limit: " << r.end_reason;
+  EXPECT_TRUE(r.completed) << "and the run ends instead of waiting for the time limit: " << to_string(r.end_reason);
   EXPECT_LT(r.exploration_rate, 97.0) << "(it could not explore the second room)";
 }
 
@@ -217,7 +217,7 @@ TEST(TrialReport, EveryCollisionIsRecordedWhereItHappened) {
   config.loop.time_limit_s = 40.0;
   ExplorationTrial trial(world, config, {1.0, 1.0, M_PI}, 1, std::make_unique<RammingController>());  // 1 m from the west wall
   const TrialResult& r = trial.run();
-  ASSERT_GE(r.collisions, 1) << "driving straight on must hit the wall ahead; " << r.end_reason << " " << r.time_s << " s " << r.distance_m << " m";
+  ASSERT_GE(r.collisions, 1) << "driving straight on must hit the wall ahead; " << to_string(r.end_reason) << " " << r.time_s << " s " << r.distance_m << " m";
   ASSERT_EQ(r.collision_events.size(), static_cast<std::size_t>(r.collisions));
   const GridGeometry& g = world.geometry;
   const double touch = config.sim.robot.circumscribed_radius() + g.resolution;
@@ -253,9 +253,22 @@ TEST(FailureModes, PreemptionNeverTradesTwoGoalsForever) {
   config.loop.time_limit_s = 2400.0;
   ExplorationTrial trial(map.grid, config, default_start_pose(map.grid, config, 1), 1);
   const TrialResult& r = trial.run();
-  EXPECT_TRUE(r.completed) << r.end_reason;
+  EXPECT_TRUE(r.completed) << to_string(r.end_reason);
   EXPECT_GE(r.exploration_rate, 97.0);
   EXPECT_LT(r.goals, 80);
+}
+
+}  // namespace
+}  // namespace fhdrl
+
+namespace fhdrl {
+namespace {
+
+TEST(EndReason, NamesAreTheOnesSummaryAndCsvCarry) {
+  EXPECT_STREQ(to_string(EndReason::NoFrontiers), "no_frontiers");
+  EXPECT_STREQ(to_string(EndReason::TimeLimit), "time_limit");
+  EXPECT_STREQ(to_string(EndReason::Running), "running");
+  EXPECT_EQ(TrialResult{}.end_reason, EndReason::Running);
 }
 
 }  // namespace

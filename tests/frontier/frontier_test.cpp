@@ -212,9 +212,9 @@ TEST(FrontierDetector, MinSizeFiltersOnLength) {
   )");  // 0.05 m cells: a 5-cell (0.25 m) and a 2-cell (0.10 m) frontier
   FrontierDetector det(FrontierConfig{0.2, 1.5, 0.5, 1.0});
   EXPECT_EQ(det.cluster(grid).size(), 1u);
-  det.config.min_size_m = 0.05;
+  det.set_config(FrontierConfig{0.05, 1.5, 0.5, 1.0});
   EXPECT_EQ(det.cluster(grid).size(), 2u);
-  det.config.min_size_m = 0.3;
+  det.set_config(FrontierConfig{0.3, 1.5, 0.5, 1.0});
   EXPECT_EQ(det.cluster(grid).size(), 0u);
 }
 

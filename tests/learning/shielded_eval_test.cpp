@@ -1,8 +1,8 @@
 // evaluate_actor with the dynamic-obstacle shield: a robot that would stand still is hit less
 // often when the shield may move it, and without moving obstacles the shield never acts.
 #include <fhdrl/control/dynamic_shield.hpp>
-#include <fhdrl/exploration/nav_env.hpp>
-#include <fhdrl/exploration/td3_training.hpp>
+#include <fhdrl/learning/nav_env.hpp>
+#include <fhdrl/learning/td3_training.hpp>
 #include <fhdrl/nn/mlp.hpp>
 
 #include <fhdrl/nn/mlp_io.hpp>
@@ -78,7 +78,7 @@ TEST(ShieldedTraining, RecordsTheShieldAndIsDeterministic) {
     c.shield = true;
     const std::string out = ::testing::TempDir() + "/" + name + "/actor.safetensors";
     std::ostringstream log;
-    train_td3(c, {out, "", "test"}, log);
+    train_td3(c, {out, "", "test", nullptr}, log);
     std::ifstream episodes(::testing::TempDir() + "/" + name + "/actor_episodes.csv");
     std::stringstream text;
     text << episodes.rdbuf();

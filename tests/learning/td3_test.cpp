@@ -1,9 +1,9 @@
 #include "nn/nn_test_util.hpp"
 
 #include <fhdrl/core/error.hpp>
-#include <fhdrl/nn/exploration_noise.hpp>
-#include <fhdrl/nn/replay_buffer.hpp>
-#include <fhdrl/nn/td3.hpp>
+#include <fhdrl/learning/exploration_noise.hpp>
+#include <fhdrl/learning/replay_buffer.hpp>
+#include <fhdrl/learning/td3.hpp>
 
 #include <gtest/gtest.h>
 

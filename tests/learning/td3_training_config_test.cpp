@@ -1,5 +1,5 @@
 #include <fhdrl/core/error.hpp>
-#include <fhdrl/exploration/td3_training.hpp>
+#include <fhdrl/learning/td3_training.hpp>
 
 #include <gtest/gtest.h>
 
@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 namespace fhdrl {
 namespace {
@@ -58,6 +59,71 @@ TEST(Td3TrainingConfig, ErrorsNameTheFileAndTheKey) {
   const std::string type = write_temp("td3_type.yaml", "observation:\n  closing_rate: sometimes\n");
   EXPECT_THROW(load_td3_training_config(type), FormatError);
   EXPECT_THROW(load_td3_training_config("/nonexistent/td3.yaml"), FileError);
+}
+
+// configs/td3.yaml states every key of the loader, and every value is the compiled default except
+// the file's lines marked "override": adding a field without a key, dropping a key from the file or
+// changing a default without the file fails here.
+Td3TrainingConfig shipped_td3_yaml_expected() {
+  Td3TrainingConfig c;
+  c.td3.actor_hidden = {128, 128};
+  c.td3.critic_hidden = {128, 128};
+  c.td3.tau = 0.005f;
+  c.td3.batch_size = 128;
+  c.noise.sigma_start = 0.6;
+  c.noise.decay_steps = 120000;
+  c.total_steps = 300000;
+  c.curriculum_steps = 80000;
+  c.eval_every = 15000;
+  c.eval_episodes = 50;
+  c.checkpoint_every = 15000;
+  c.log_every = 2500;
+  return c;
+}
+
+TEST(Td3TrainingConfig, ShippedConfigStatesEveryKeyWithItsDefaultOrADocumentedOverride) {
+  const std::string path = std::string(std::getenv("FHDRL_DATA_DIR")) + "/../configs/td3.yaml";
+  const auto expected = td3_training_config_fields(shipped_td3_yaml_expected());
+  std::vector<std::string> names;
+  for (const auto& [name, value] : expected) names.push_back(name);
+  EXPECT_EQ(yaml_keys_in(path), names) << "configs/td3.yaml must list every key, in the loader's order";
+  const auto loaded = td3_training_config_fields(load_td3_training_config(path));
+  ASSERT_EQ(loaded.size(), expected.size());
+  for (std::size_t i = 0; i < loaded.size(); ++i) EXPECT_EQ(loaded[i], expected[i]) << loaded[i].first;
+}
+
+TEST(Td3TrainingConfig, EveryListedKeyIsReadByTheLoader) {
+  // Write every field with a changed value, read it back: the table cannot list a key it does not read.
+  Td3TrainingConfig changed;
+  changed.env.arena_size = 7.5;
+  changed.env.sim.lidar.noise_stddev = 0.01;
+  changed.env.sim.lidar.dropout = 0.05;
+  changed.env.sim.robot.max_accel_v = 2.0;
+  changed.env.sim.obstacles.shape = DynamicObstaclesConfig::Shape::Box;
+  changed.env.reward.kind = RewardKind::DrlNav;
+  changed.env.reward.paper_denominator_min = 0.2;
+  changed.td3.actor_hidden = {8, 4};
+  changed.seed = 42;
+  std::string yaml, section;
+  for (const auto& [name, value] : td3_training_config_fields(changed)) {
+    const std::string s = name.substr(0, name.find('.'));
+    if (s != section) yaml += (section = s) + ":\n";
+    yaml += "  " + name.substr(name.find('.') + 1) + ": " + value + "\n";
+  }
+  const Td3TrainingConfig back = load_td3_training_config(write_temp("td3_all_keys.yaml", yaml));
+  EXPECT_EQ(td3_training_config_fields(back), td3_training_config_fields(changed));
+  EXPECT_DOUBLE_EQ(back.env.sim.lidar.dropout, 0.05);
+  EXPECT_EQ(back.env.sim.obstacles.shape, DynamicObstaclesConfig::Shape::Box);
+}
+
+TEST(Td3TrainingConfig, LoaderValidates) {
+  const std::string bad = write_temp("td3_invalid.yaml", "training:\n  eval_episodes: 0\n");
+  try {
+    load_td3_training_config(bad);
+    FAIL();
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("training.eval_episodes"), std::string::npos) << e.what();
+  }
 }
 
 TEST(EvalResult, WilsonIntervalByHand) {

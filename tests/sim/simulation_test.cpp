@@ -125,7 +125,7 @@ TEST(Simulation, ObstaclesStayInFreeSpaceAndKeepTheirSpeed) {
         travelled += step.norm();
         // The disc never overlaps a wall cell: its centre keeps its radius from every face.
         const Vec2 p = now[i].position();
-        EXPECT_TRUE(pose_is_free(grid, now[i], RobotConfig{0.0, 0.0}, 0.15)) << p.x() << "," << p.y();
+        EXPECT_TRUE(pose_is_free(grid, now[i], RobotDescription{0.0, 0.0}, 0.15)) << p.x() << "," << p.y();
       }
       before = now;
     }

@@ -12,8 +12,8 @@
 namespace fhdrl {
 namespace {
 
-TEST(RobotConfig, CircumscribedRadiusOfTheWafflePi) {
-  EXPECT_NEAR(RobotConfig{}.circumscribed_radius(), 0.5 * std::sqrt(0.281 * 0.281 + 0.306 * 0.306), 1e-12);
+TEST(RobotDescription, CircumscribedRadiusOfTheWafflePi) {
+  EXPECT_NEAR(RobotDescription{}.circumscribed_radius(), 0.5 * std::sqrt(0.281 * 0.281 + 0.306 * 0.306), 1e-12);
 }
 
 TEST(SimConfig, ValidateNamesTheField) {
@@ -40,7 +40,7 @@ TEST(SimConfig, ValidateNamesTheField) {
 
 TEST(PoseIsFree, DiscAgainstWallsUnknownAndOutside) {
   const OccupancyGrid grid = test::room(40, 40);  // inner free square [0.05, 1.95]^2
-  const RobotConfig robot;
+  const RobotDescription robot;
   const double r = robot.circumscribed_radius();
   EXPECT_TRUE(pose_is_free(grid, {1.0, 1.0, 0.0}, robot, 0.0));
   // The disc edge just short of, then just past, the wall face at x = 0.05.
@@ -85,7 +85,7 @@ TEST(FootprintFreeMask, AgreesWithPoseIsFreeAtCellCentres) {
     ?..................?
     ????????????????????
   )", 0.05);
-  RobotConfig robot;
+  RobotDescription robot;
   robot.length = robot.width = 0.1;  // radius ~0.0707 m, about 1.4 cells
   for (bool unknown_solid : {true, false}) {
     std::vector<std::uint8_t> mask;
@@ -102,7 +102,7 @@ TEST(RandomStartPose, InTheLargestRegionAndSeeded) {
   OccupancyGrid grid = test::room(60, 30);
   for (int y = 0; y < 30; ++y) grid.at({40, y}) = OccupancyGrid::kOccupied;
   grid.at({40, 15}) = OccupancyGrid::kFree;
-  const RobotConfig robot;
+  const RobotDescription robot;
   for (std::uint64_t seed = 0; seed < 20; ++seed) {
     Rng rng(seed);
     const Pose2 p = random_start_pose(grid, robot, rng, 0.1);
@@ -124,7 +124,7 @@ TEST(RandomStartPose, InTheLargestRegionAndSeeded) {
 TEST(RandomStartPose, ThrowsWhenNothingFits) {
   const OccupancyGrid grid = test::room(8, 8);  // 0.3 m inside: too small for a 0.42 m disc
   Rng rng(1);
-  EXPECT_THROW(random_start_pose(grid, RobotConfig{}, rng), Error);
+  EXPECT_THROW(random_start_pose(grid, RobotDescription{}, rng), Error);
 }
 
 }  // namespace

@@ -84,7 +84,7 @@ TEST(MergeSolidCells, RealMapNeedsFarFewerFixturesThanCells) {
   EXPECT_LT(rects.size() * 10, cells) << rects.size() << " rectangles for " << cells << " cells";
 
   Rng rng(3);
-  const Pose2 start = random_start_pose(grid, RobotConfig{}, rng);
+  const Pose2 start = random_start_pose(grid, RobotDescription{}, rng);
   Simulation sim(grid, SimConfig{}, start, 1);
   EXPECT_EQ(sim.static_fixture_count(), rects.size() + 4);  // plus the boundary ring
   EXPECT_EQ(sim.occupied_cell_count(), cells);
@@ -93,7 +93,7 @@ TEST(MergeSolidCells, RealMapNeedsFarFewerFixturesThanCells) {
   SimConfig via_box2d;
   via_box2d.lidar.use_broadphase = true;
   for (int k = 0; k < 3; ++k) {
-    const Pose2 p = random_start_pose(grid, RobotConfig{}, rng);
+    const Pose2 p = random_start_pose(grid, RobotDescription{}, rng);
     Simulation a(grid, SimConfig{}, p, 1), b(grid, via_box2d, p, 1);
     const LaserScan& ra = a.cast_scan();
     const LaserScan& rb = b.cast_scan();

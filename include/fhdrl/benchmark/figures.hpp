@@ -1,6 +1,6 @@
 #pragma once
 /// The benchmark's figures, per map, from the per-trial directories of a run.
-#include <fhdrl/exploration/benchmark.hpp>
+#include <fhdrl/benchmark/trials_csv.hpp>
 
 #include <string>
 #include <vector>

@@ -1,5 +1,5 @@
 #pragma once
-/// The TD3 policy's observation and action encoding, shared by training (exploration/nav_env) and
+/// The TD3 policy's observation and action encoding, shared by training (learning/nav_env) and
 /// inference (control/td3_controller) so the two can never drift apart.
 ///
 /// Observation, obs_dim() = sectors + 4 floats:

@@ -2,6 +2,7 @@
 /// Regulated Pure Pursuit (Nav2 RPP semantics) with Turtlebot3 waffle_pi limits.
 #include <fhdrl/control/collision_checker.hpp>
 #include <fhdrl/control/controller.hpp>
+#include <fhdrl/planning/path_utils.hpp>
 
 #include <cstddef>
 #include <vector>
@@ -72,6 +73,12 @@ class RegulatedPurePursuit final : public Controller {
  private:
   /// Speed limit (m/s) from the cost under the robot: obstacles closer than cost_scaling_dist slow it.
   double cost_regulated_speed(const Costmap& costmap, const Vec2& p, double speed) const;
+  /// The in-place turn toward the carrot, rate-limited from `now` over dt seconds.
+  Twist rotate_to_heading(double heading_error, const Twist& now, double dt) const;
+  /// The path-following speed (m/s) before rate limits: curvature, cost and approach regulated.
+  double regulated_speed(double curvature, const PathProjection& proj, const ControlInput& in) const;
+  /// Whether `cmd` would hit the costmap's obstacles or the scan's returns (emergency stop).
+  bool motion_blocked(const ControlInput& in, const Twist& cmd, double carrot_dist) const;
 
   RppConfig config_;
   CollisionChecker checker_;

@@ -17,6 +17,9 @@
 
 namespace fhdrl {
 
+/// Metres the TD3 safety filter's disc exceeds the robot's footprint radius (see collision below).
+inline constexpr double kTd3SafetyRadiusMargin = 0.01;
+
 struct Td3ControllerConfig {
   enum class GoalMode {
     Carrot,    ///< a point `lookahead` metres further along the A* path (default)
@@ -44,11 +47,12 @@ struct Td3ControllerConfig {
   bool safety_filter = true;
   double safety_horizon_s = 0.6;  ///< seconds
   double safety_distance = 0.25;  ///< metres
-  /// The disc the safety filter checks: 1 cm beyond the 0.21 m circumscribed radius, because the
+  /// The disc the safety filter checks: kTd3SafetyRadiusMargin beyond the robot's 0.21 m footprint
+  /// radius (RobotDescription::footprint_radius), because the
   /// robot's mapped wall can sit a cell off the true one. Over the 30 fh-td3 trials of the paper
   /// benchmark: 0.21 -> up to 2 contacts per trial (wall ends), 0.23 -> two trials stalled before
   /// narrow passages (80 and 96 % explored), 0.22 -> all >= 99 % and 0.1 contacts per trial.
-  CollisionCheckConfig collision{0.22, false};
+  CollisionCheckConfig collision{0.21 + kTd3SafetyRadiusMargin, false};
   /// Moving obstacles tracked from the lidar: a command that would meet one within the horizon is
   /// replaced by the grid command whose first predicted contact comes latest (DynamicShield). It
   /// acts before the costmap safety filter and never where no moving obstacle is predicted.
@@ -60,6 +64,9 @@ struct Td3ControllerConfig {
 
 /// "carrot" | "frontier"; throws ParameterError(field) for another name.
 Td3ControllerConfig::GoalMode parse_goal_mode(const std::string& name, const std::string& field);
+
+/// "carrot" or "frontier", the name parse_goal_mode() reads.
+const char* to_string(Td3ControllerConfig::GoalMode mode);
 
 class Td3Controller : public Controller {
  public:

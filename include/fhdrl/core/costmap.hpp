@@ -9,6 +9,8 @@ namespace fhdrl {
 
 struct Costmap {
   static constexpr std::uint8_t kFreeSpace = 0;
+  /// The highest inflated cost: a cell near, but not within, the inscribed radius of an obstacle.
+  static constexpr std::uint8_t kMaxInflated = 252;
   static constexpr std::uint8_t kInscribed = 253;
   static constexpr std::uint8_t kLethal = 254;
   static constexpr std::uint8_t kNoInformation = 255;

@@ -11,6 +11,8 @@
 
 #include <limits>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace fhdrl {
 
@@ -58,14 +60,33 @@ struct ExplorationConfig {
   /// its goal_tolerance from controller.goal_tolerance.
   Td3ControllerConfig td3;
   LoopConfig loop;
-  /// Validates every member; throws ParameterError naming the field and the bad value.
+
+  /// Fills every number that restates the robot (sim.robot) from it: the costmap's inscribed
+  /// radius, the controllers' collision discs, speed and acceleration limits, and the copies of the
+  /// inflation the controller reads (inscribed radius, cost scaling factor) and td3.goal_tolerance.
+  /// The defaults already agree; call it after changing the robot, before overriding a part.
+  void derive_from_robot();
+  /// Validates every member, then that the parts agree: throws ParameterError naming the field and
+  /// the bad value, or both fields when two parts disagree (e.g. controller.inscribed_radius and
+  /// inflation.inscribed_radius, or a controller limit above the robot's).
   void validate() const;
 };
 
+/// Every field of `config` as ("section.key", value as YAML text), in configs/default.yaml's order:
+/// the keys load_exploration_config() reads.
+std::vector<std::pair<std::string, std::string>> exploration_config_fields(const ExplorationConfig& config);
+
 /// Reads a YAML file over `base`: every key present overrides the field of the same name
-/// (sections sim, robot, lidar, obstacles, mapping, inflation, frontier, heuristic, planner,
-/// controller, td3_controller, loop). Unknown keys are errors (FormatError naming the file and key), so a typo
-/// never silently falls back to a default.
+/// (sections sim, robot, lidar, odometry, obstacles, mapping, inflation, frontier, heuristic,
+/// planner, controller, td3_controller, loop; a nested struct is a nested mapping, e.g.
+/// td3_controller.dynamic_shield.tracker). The robot section is applied first and
+/// derive_from_robot() fills what it implies, so a file that only changes the robot stays
+/// consistent. Unknown keys are errors (FormatError naming the file and key), so a typo never
+/// silently falls back to a default; the result is validated (FormatError naming the file).
 ExplorationConfig load_exploration_config(const std::string& yaml_path, const ExplorationConfig& base = {});
+
+/// Only the keys of a YAML file over `base`, exactly as written: no derive_from_robot(), no copies
+/// following their source, no validation (for tools that inspect or convert config files).
+ExplorationConfig read_exploration_keys(const std::string& yaml_path, const ExplorationConfig& base = {});
 
 }  // namespace fhdrl

@@ -29,9 +29,19 @@ struct CollisionEvent {
   bool dynamic = false;  ///< with a moving obstacle (else a wall or static obstacle)
 };
 
+/// Why a trial ended (or that it has not yet).
+enum class EndReason {
+  Running,      ///< not ended yet
+  NoFrontiers,  ///< no reachable frontier remained: exploration completed
+  TimeLimit,    ///< loop.time_limit_s of simulated time ran out
+};
+
+/// "running", "no_frontiers", "time_limit": the names summary.json and trials.csv carry.
+const char* to_string(EndReason reason);
+
 struct TrialResult {
   bool completed = false;        ///< ended because no reachable frontier remained
-  std::string end_reason;        ///< "no_frontiers" | "time_limit"
+  EndReason end_reason = EndReason::Running;
   double time_s = 0.0;           ///< simulated seconds until the end
   double distance_m = 0.0;       ///< ground-truth path length, metres
   double exploration_rate = 0.0; ///< percent, 0..100

@@ -24,10 +24,16 @@ struct FrontierConfig {
 
 class FrontierDetector {
  public:
-  FrontierConfig config;
-
   FrontierDetector() = default;
-  explicit FrontierDetector(const FrontierConfig& c) : config(c) { config.validate(); }
+  /// Throws ParameterError naming the field when `config` is invalid.
+  explicit FrontierDetector(const FrontierConfig& config) : config_(config) { config_.validate(); }
+
+  const FrontierConfig& config() const { return config_; }
+  /// Replaces the configuration (validated first; ParameterError naming the field).
+  void set_config(const FrontierConfig& config) {
+    config.validate();
+    config_ = config;
+  }
 
   /// Frontier cells, 8-connected clusters and their geometry (map frame, metres), with no goal
   /// search; frontiers shorter than config.min_size_m are dropped. Reuses internal buffers.
@@ -55,6 +61,7 @@ class FrontierDetector {
   const std::vector<std::uint8_t>& mask() const { return mask_; }
 
  private:
+  FrontierConfig config_;
   std::vector<std::uint8_t> mask_;
   std::vector<Cell> queue_;
   std::vector<Frontier> frontiers_;

@@ -25,6 +25,14 @@ class PathDistanceField {
   /// Buffers are kept between calls; no allocation once sized for the costmap.
   std::optional<Cell> compute(const Costmap& costmap, const Vec2& start, double start_search_radius_m = 0.5);
 
+  /// A field bounded to what the caller needs: as compute() from `start` (map frame), but the search
+  /// stops as soon as every cell of `targets` is settled. at() is then exact for the targets (+inf
+  /// for those unreachable) and for every cell nearer than the farthest of them; cells beyond read
+  /// +inf or an upper bound. The cost grows with the area within the farthest target's distance,
+  /// not with the map.
+  std::optional<Cell> compute_until(const Costmap& costmap, const Vec2& start, const std::vector<Cell>& targets,
+                                    double start_search_radius_m = 0.5);
+
   /// Path distance to a cell, metres; +inf when unreachable or off the grid.
   double at(Cell c) const {
     if (!geometry_.contains(c)) return kUnreachable;
@@ -34,9 +42,13 @@ class PathDistanceField {
   const GridGeometry& geometry() const { return geometry_; }
 
  private:
+  std::optional<Cell> search(const Costmap& costmap, const Vec2& start, double start_search_radius_m,
+                             const std::vector<Cell>* targets);
+
   GridGeometry geometry_;
   std::vector<double> dist_;
   std::vector<std::pair<double, std::uint32_t>> heap_;
+  std::vector<std::uint32_t> pending_;  ///< target indices not yet settled (compute_until)
 };
 
 }  // namespace fhdrl

@@ -3,11 +3,12 @@
 /// delayed actor updates and Polyak-averaged target networks. Environment-agnostic: it learns
 /// from transitions added to its replay buffer; actions are in [-1, 1] (tanh), the caller scales.
 #include <fhdrl/core/rng.hpp>
+#include <fhdrl/learning/replay_buffer.hpp>
 #include <fhdrl/nn/adam.hpp>
 #include <fhdrl/nn/mlp.hpp>
-#include <fhdrl/nn/replay_buffer.hpp>
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -74,8 +75,12 @@ class Td3 {
   void compute_critic_target(const TransitionBatch& batch, Rng& rng, Eigen::RowVectorXf& y);
 
   /// Writes networks, targets, Adam moments, counters and the replay buffer into dir (created if
-  /// missing): *.safetensors plus td3_checkpoint.json. Throws FileError on I/O failure.
-  void save_checkpoint(const std::string& dir) const;
+  /// missing): *.safetensors plus td3_checkpoint.json, written last. `after_file`, when set, is
+  /// called with each file's path once it is written (a test hook: fault injection). In place:
+  /// save_training_checkpoint() (training_checkpoint.hpp) makes a checkpoint replace atomically.
+  /// Throws FileError on I/O failure.
+  void save_checkpoint(const std::string& dir,
+                       const std::function<void(const std::string& path)>& after_file = nullptr) const;
   /// Restores everything save_checkpoint wrote, so training continues bit-identically (given the
   /// caller's Rng state). Throws FormatError when the checkpoint's architecture or buffer
   /// capacity differs from this object's config, or a file is missing or malformed.

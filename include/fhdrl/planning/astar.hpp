@@ -69,6 +69,9 @@ class AStarPlanner {
   };
 
   void prepare(std::size_t cells);
+  /// The weighted A* search from start to goal (both on the grid, goal enterable); true when the
+  /// goal was reached, with g_ and parent_ holding the result.
+  bool search(const Costmap& costmap, Cell start, Cell goal);
   /// Cost (0..252) of entering a cell, or a negative value when the move is forbidden from `from_cost`.
   double enter_cost(std::uint8_t from_cost, std::uint8_t to_cost) const;
 

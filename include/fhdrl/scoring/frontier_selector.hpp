@@ -14,8 +14,20 @@
 ///    h = tanh( e^((d/l1)²) / e^((l2/l1)²) )·l2 + min(50, e^(Σ_kernel m / count)), with the square
 ///    kernel of gdae_kernel_cells at the centroid (cells on the grid only), m = 0 unknown (255),
 ///    5 obstacle (253, 254), 1 otherwise. D, O empty.
-/// chosen = argmin h over reachable frontiers (a goal and a finite path distance); ties go to the
-/// lower index. Unreachable frontiers are still scored (h may be +inf for "nf", "cfe").
+///  - "explore-lite": the ROS explore_lite package's cost, potential_scale · distance · resolution −
+///    gain_scale · cells · resolution, distance = straight line robot cell -> nearest frontier cell
+///    (metres), with its params.yaml values 3.0 / 1.0 and min_frontier_size 0.75 m (smaller: h = +inf).
+///  - "fh-path": the paper's h with d = path distance to the goal point.
+///  - "gain": h = −gain · e^(−gain_lambda · path distance), gain = the unknown area (m²) the lidar
+///    would see from the goal point (InformationGain: ray cast, occluded by lethal cells).
+///  - "tour": an open tour from the robot through the goal points worth a visit (gain >=
+///    tour_min_gain_m2; all when none is), costed by path distance plus a turn cost from the robot's
+///    heading, solved exactly up to tour_exact_max and by 2-opt/Or-opt beyond; h = the cost of the
+///    best tour that starts at that frontier, so the tour's first viewpoint has the lowest h.
+/// chosen = argmin h over reachable frontiers (a goal and a finite path distance) whose h is not
+/// +inf; ties go to the lower index. Unreachable frontiers are still scored (h may be +inf).
+/// "gain" and "tour" keep caches between calls (gains per viewpoint, distances between
+/// viewpoints, the last tour): one selector instance per exploration run, not shared by threads.
 #include <fhdrl/core/costmap.hpp>
 #include <fhdrl/core/types.hpp>
 #include <fhdrl/frontier/frontier.hpp>
@@ -35,6 +47,8 @@ struct FrontierScore {
   std::optional<double> O;  ///< occupancy score, when the selector has one
   double h = 0.0;           ///< the value minimised (units depend on the selector)
   bool reachable = false;   ///< a goal exists and the path distance to it is finite
+  std::optional<double> gain_m2;  ///< gain, tour: unknown area the lidar would see from the goal point, m²
+  std::optional<int> tour_rank;   ///< tour: 0 for the first viewpoint of the tour, 1 for the next, ...
 };
 
 struct Selection {

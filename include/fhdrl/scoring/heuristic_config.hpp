@@ -1,5 +1,5 @@
 #pragma once
-/// Parameters of the frontier heuristics (paper defaults; REFERENCE.md for the baselines).
+/// Parameters of the frontier heuristics (paper defaults; docs/design/references.md for the baselines).
 namespace fhdrl {
 
 struct HeuristicConfig {
@@ -12,6 +12,28 @@ struct HeuristicConfig {
   double gdae_l1_m = 5.0;           ///< GDAE: l1, metres (> 0)
   double gdae_l2_m = 10.0;          ///< GDAE: l2, metres (> 0)
   int gdae_kernel_cells = 14;       ///< GDAE: side of the square kernel at the centroid, cells (> 0)
+
+  /// explore_lite (m-explore-ros2): cost = potential_scale · distance · resolution − gain_scale ·
+  /// cells · resolution, with the values of its shipped params.yaml (the code's own defaults are
+  /// 1e-3 / 1.0 / 0.5).
+  double explore_lite_potential_scale = 3.0;
+  double explore_lite_gain_scale = 1.0;
+  double explore_lite_min_frontier_size_m = 0.75;  ///< cells · resolution below this: never a goal
+
+  /// gain and tour: a viewpoint's information gain is the unknown area its lidar would see
+  /// (InformationGain), utility = gain · e^(−gain_lambda · path distance).
+  double gain_range_m = 3.5;   ///< the lidar's range, metres
+  int gain_rays = 360;         ///< rays cast from each viewpoint
+  double gain_lambda = 0.25;   ///< 1/metres: a viewpoint 4 m farther must see e times more
+  /// tour: viewpoints that see less unknown area than this (m²) are not worth a visit of their own
+  /// (they are still visited when nothing else is left).
+  double tour_min_gain_m2 = 0.25;
+  /// tour: metres of travel one radian of turning from the robot's heading costs (the waffle_pi
+  /// covers 0.26 m in the time it turns 1.82 rad: 0.14 m/rad).
+  double tour_turn_cost_m_per_rad = 0.14;
+  int tour_exact_max = 12;        ///< viewpoints up to which the tour is solved exactly (Held–Karp, <= 16)
+  int tour_max_viewpoints = 24;   ///< the nearest this many viewpoints (by path) make up the tour
+  int tour_distance_reuse = 5;    ///< selections a viewpoint-to-viewpoint distance is reused for
 
   /// Throws ParameterError naming the field and the bad value.
   void validate() const;

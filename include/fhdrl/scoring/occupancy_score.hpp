@@ -21,7 +21,7 @@ inline double occupancy_weight(std::uint8_t v) { return v == Costmap::kNoInforma
 /// states it. Cells of the disc off the costmap count as unknown (weight 0).
 double occupancy_score(const Frontier& frontier, const Costmap& costmap);
 
-/// The authors' ROS 2 code's occupancy term O' (REFERENCE.md), without its sech factor: Σ (v + 1) /
+/// The authors' ROS 2 code's occupancy term O' (docs/design/references.md), without its sech factor: Σ (v + 1) /
 /// 25.5 over the raw costmap values (unknown 255 is not remapped there) of the cells within r of the
 /// centroid in the quarter disc x >= centroid cell x, y >= centroid cell y (the quadrant a loop from
 /// the centroid towards +x and +y visits), divided by π (r / resolution)²; r is guarded to at least

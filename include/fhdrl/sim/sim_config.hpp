@@ -1,26 +1,9 @@
 #pragma once
 /// Configuration of the simulated world: robot, lidar, dynamic obstacles, odometry noise.
-/// Defaults are the Turtlebot3 waffle_pi with its LDS-01 lidar (REFERENCE.md).
+/// Defaults are the Turtlebot3 waffle_pi with its LDS-01 lidar (docs/design/references.md).
+#include <fhdrl/core/robot_description.hpp>
+
 namespace fhdrl {
-
-/// Turtlebot3 waffle_pi body and drive limits (limits from its Nav2 parameters).
-struct RobotConfig {
-  double length = 0.281;          ///< metres, along the robot x axis
-  double width = 0.306;           ///< metres, along the robot y axis
-  /// Collide as the circumscribed disc instead of the box: rotation in place can then never
-  /// wedge the robot, at the price of a slightly fatter body.
-  bool disc_footprint = false;
-  double mass = 1.8;              ///< kg (waffle_pi), only matters when pushed by obstacles
-  double max_v = 0.26;            ///< m/s
-  double max_omega = 1.82;        ///< rad/s
-  double max_accel_v = 2.5;       ///< m/s^2
-  double max_accel_omega = 3.2;   ///< rad/s^2
-
-  /// Radius of the disc that holds the footprint, metres.
-  double circumscribed_radius() const;
-  /// Throws ParameterError naming the field and value.
-  void validate() const;
-};
 
 /// LDS-01 style 2D lidar, mounted at the robot centre unless mount_x says otherwise.
 struct LidarConfig {
@@ -78,7 +61,7 @@ struct SimConfig {
   /// Unknown cells and everything outside the image block the robot and the lidar; SLAM maps
   /// are closed only this way.
   bool treat_unknown_as_solid = true;
-  RobotConfig robot;
+  RobotDescription robot;
   LidarConfig lidar;
   DynamicObstaclesConfig obstacles;
   OdometryNoiseConfig odometry;

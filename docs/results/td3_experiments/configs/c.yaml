@@ -1,5 +1,5 @@
 # TD3 training of the FH-DRL local-navigation policy, sized for one core of a 2-core CPU.
-# Every departure from the paper's table is listed in docs/td3.md.
+# Every departure from the paper's table is listed in docs/design/td3.md.
 env:
   arena_size: 8.0          # m, walled square room
   min_boxes: 2

@@ -1,5 +1,5 @@
 # Experiment s1 (session 3): the shipped config trained behind the dynamic-obstacle shield.
-# Every departure from the paper's table is listed in docs/td3.md.
+# Every departure from the paper's table is listed in docs/design/td3.md.
 env:
   arena_size: 8.0          # m, walled square room
   min_boxes: 2

@@ -1,0 +1,41 @@
+#pragma once
+// What every fhdrl app shares, so that each app's main() is wiring only: the exit-code rule, one
+// way of reporting errors, and where the shipped maps, weights and configs are found.
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+
+namespace fhdrl::app {
+
+/// The one exit-status rule of every fhdrl app.
+enum ExitCode : int {
+  kExitOk = 0,             ///< done; for trials: every trial completed
+  kExitBadInput = 1,       ///< a bad option, file or parameter: fhdrl::Error or a command-line error
+  kExitTrialsFailed = 2,   ///< it ran, but some trial did not complete
+  kExitInternalError = 3,  ///< anything else: a bug, or a resource the machine does not have
+};
+
+/// The paragraph on exit statuses that ends every app's --help.
+std::string exit_codes_help();
+
+/// Ends `app`'s --help with exit_codes_help(), parses the command line into `app`, then runs
+/// `body` and returns its exit status. --help prints
+/// and returns 0; a command-line error or an fhdrl::Error prints "NAME: error: ..." and returns
+/// kExitBadInput; any other exception prints "NAME: internal error: ..." and returns
+/// kExitInternalError. NAME is app.get_name().
+int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
+
+/// The shipped TD3 actor (weights/td3_actor.safetensors), looked up in this order: the folder beside
+/// $FHDRL_DATA_DIR, the source tree the app was built from, the installed share/fhdrl/weights/.
+/// FileError listing every place tried when none exists.
+std::string shipped_weights();
+
+/// A shipped map by file name ("scenario2.yaml"): $FHDRL_DATA_DIR/maps, the source tree's
+/// data/maps, the installed share/fhdrl/maps. FileError listing every place tried.
+std::string shipped_map(const std::string& file_name);
+
+/// The shipped maps folder as shipped_map() finds it, for --help texts (never throws).
+std::string shipped_maps_dir();
+
+}  // namespace fhdrl::app

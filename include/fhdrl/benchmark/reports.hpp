@@ -1,0 +1,14 @@
+#pragma once
+/// Everything a finished (or merged) run writes beside trials.csv.
+#include <fhdrl/benchmark/trials_csv.hpp>
+
+#include <string>
+#include <vector>
+
+namespace fhdrl {
+
+/// Writes DIR/table.md and table.csv, DIR/sweep.md and sweep.csv when the rows hold sweep methods,
+/// and the figures (write_benchmark_figures) when `figures`. Throws FileError for an unwritable DIR.
+void write_benchmark_reports(const std::vector<TrialRow>& rows, const std::string& out_dir, bool figures);
+
+}  // namespace fhdrl
