@@ -76,7 +76,10 @@ const char* kDescription =
     "builds its own map (log-odds), detects frontiers, picks one with a selector, plans with A* on a\n"
     "Nav2-style costmap and drives there, until no reachable frontier is left.\n\n"
     "Selectors: fh (the FH-DRL paper: h = gamma*D + (1-gamma)*O), fh-as-coded (the authors' ROS 2 code),\n"
-    "nf (nearest frontier), cfe (utility/cost), gdae (GDAE's heuristic without global goal).\n\n"
+    "nf (nearest frontier by path), cfe (utility/cost), gdae (GDAE's heuristic without global goal),\n"
+    "explore-lite (the ROS explore_lite cost), fh-path (the paper's h with path distance), gain (the\n"
+    "unknown area the lidar would see, discounted by path), tour (the first stop of an open tour through\n"
+    "every viewpoint worth a visit).\n\n"
     "Example:\n  fhdrl_explore --map data/maps/scenario3.yaml --selector nf --seed 2 --out out/nf_s3\n"
     "writes out/nf_s3/summary.json (metrics and every collision), timeline.csv and trajectory.png.\n\n"
     "Controllers: classical (A* + Regulated Pure Pursuit) or td3 (the trained policy; its goal mode\n"
@@ -93,7 +96,7 @@ struct Options {
 
 void add_options(CLI::App& app, Options& o) {
   app.add_option("--map", o.map_path, "ROS map_server YAML of the ground-truth world [default: the shipped scenario2.yaml]");
-  app.add_option("--selector", o.selector, "frontier selector: fh, fh-as-coded, nf, cfe, gdae [default fh]");
+  app.add_option("--selector", o.selector, "frontier selector: fh, fh-as-coded, nf, cfe, gdae, explore-lite, fh-path, gain, tour [default fh]");
   app.add_option("--controller", o.controller, "local controller: classical (regulated pure pursuit) or td3")
       ->capture_default_str();
   app.add_option("--weights", o.weights, "TD3 actor (safetensors) for --controller td3 [default: the shipped one]");

@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -34,7 +35,9 @@ that map inflated as Nav2 does. Each frontier gets, with the default selector "f
   O  occupancy score: the average costmap weight inside the circle through the frontier's farthest
      cell (unknown 0, lethal 1) times sech(frontier length in m); low = mostly unknown, big.
   h  = gamma*D + (1-gamma)*O. The goal is the reachable frontier with the lowest h (marked *).
-Other selectors: fh-as-coded (the authors' code), nf (nearest by path), cfe, gdae (D, O empty).
+Other selectors: fh-as-coded (the authors' code), nf (nearest by path), cfe, gdae (D, O empty),
+explore-lite (ROS explore_lite's cost), fh-path (h with path distance), gain and tour (with each
+viewpoint's gain in m² and, for tour, its place in the tour order; --png draws the tour).
 
 Example:
   fhdrl_frontiers --map data/maps/scenario1.yaml --pose 1.0,1.0,0 --png out/frontiers.png)";
@@ -57,7 +60,7 @@ struct Options {
 void add_options(CLI::App& app, Options& o) {
   app.add_option("--map", o.map_path, "map_server YAML file")->required();
   app.add_option("--pose", o.pose_text, "robot pose X,Y,YAW in the map frame (metres, radians)")->required();
-  app.add_option("--selector", o.selector_name, "fh | fh-as-coded | nf | cfe | gdae")->capture_default_str();
+  app.add_option("--selector", o.selector_name, "fh | fh-as-coded | nf | cfe | gdae | explore-lite | fh-path | gain | tour")->capture_default_str();
   app.add_option("--alpha", o.heuristic.alpha, "D: where the slope begins (m)")->capture_default_str();
   app.add_option("--beta", o.heuristic.beta, "D: steepness (m)")->capture_default_str();
   app.add_option("--gamma", o.heuristic.gamma, "weight of D in h, in [0,1]")->capture_default_str();
@@ -84,6 +87,17 @@ void require_free_pose(const Costmap& costmap, const Pose2& robot, const std::st
   throw ParameterError("--pose", where + " lies in " + what + " of " + map_path + "; pick a free cell");
 }
 
+// The frontiers in tour order (selectors that order a tour), else empty.
+std::vector<std::size_t> tour_order(const Selection& sel) {
+  std::vector<std::pair<int, std::size_t>> ranked;
+  for (std::size_t i = 0; i < sel.scores.size(); ++i)
+    if (sel.scores[i].tour_rank) ranked.emplace_back(*sel.scores[i].tour_rank, i);
+  std::sort(ranked.begin(), ranked.end());
+  std::vector<std::size_t> order;
+  for (const auto& [rank, i] : ranked) order.push_back(i);
+  return order;
+}
+
 void print_json(const std::vector<Frontier>& frontiers, const Selection& sel) {
   nlohmann::json out;
   out["frontiers"] = nlohmann::json::array();
@@ -97,9 +111,13 @@ void print_json(const std::vector<Frontier>& frontiers, const Selection& sel) {
                                 {"radius_m", f.radius_m},
                                 {"D", optional_number(s.D)},
                                 {"O", optional_number(s.O)},
-                                {"h", optional_number(s.h)}});
+                                {"h", optional_number(s.h)},
+                                {"gain_m2", optional_number(s.gain_m2)},
+                                {"tour_rank", s.tour_rank ? nlohmann::json(*s.tour_rank) : nlohmann::json(nullptr)}});
   }
   out["chosen"] = sel.chosen ? nlohmann::json(*sel.chosen) : nlohmann::json(nullptr);
+  const std::vector<std::size_t> order = tour_order(sel);
+  if (!order.empty()) out["tour"] = order;
   std::cout << out.dump() << "\n";
 }
 
@@ -136,7 +154,11 @@ int run(const Options& o) {
                   frontiers.size(), selector->name().c_str(), robot.x, robot.y, robot.yaw);
     print_table(frontiers, sel, title);
   }
-  if (!o.png_path.empty()) write_png(draw_frontier_figure(map.grid, frontiers, robot, sel.chosen), o.png_path);
+  if (!o.png_path.empty()) {
+    std::vector<Vec2> tour;
+    for (const std::size_t i : tour_order(sel)) tour.push_back(frontiers[i].goal ? *frontiers[i].goal : frontiers[i].centroid);
+    write_png(draw_frontier_figure(map.grid, frontiers, robot, sel.chosen, tour), o.png_path);
+  }
   return app::kExitOk;
 }
 

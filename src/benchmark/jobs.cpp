@@ -2,6 +2,7 @@
 #include <fhdrl/benchmark/sweeps.hpp>
 #include <fhdrl/core/error.hpp>
 #include <fhdrl/core/text.hpp>
+#include <fhdrl/scoring/frontier_selector.hpp>
 
 #include <algorithm>
 #include <cstdio>
@@ -10,13 +11,25 @@
 
 namespace fhdrl {
 
-std::vector<std::string> benchmark_method_names() { return {"nf", "cfe", "gdae", "fh", "fh-td3", "fh-as-coded"}; }
+std::vector<std::string> benchmark_method_names() {
+  // The paper's six first, in the paper's table order, then every other selector and its -td3 twin.
+  std::vector<std::string> names{"nf", "cfe", "gdae", "fh", "fh-td3", "fh-as-coded"};
+  for (const std::string& selector : selector_names())
+    for (const std::string& name : {selector, selector + "-td3"})
+      if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+  return names;
+}
 
+// SELECTOR (classical controller) or SELECTOR-td3 for every selector; fh-w<...> sweep names.
 BenchmarkMethod benchmark_method(const std::string& name) {
-  if (name == "fh") return {name, "fh", ControllerKind::Classical, std::nullopt};
-  if (name == "fh-td3") return {name, "fh", ControllerKind::Td3, std::nullopt};
-  if (name == "nf" || name == "cfe" || name == "gdae" || name == "fh-as-coded")
-    return {name, name, ControllerKind::Classical, std::nullopt};
+  const std::vector<std::string> selectors = selector_names();
+  auto is_selector = [&](const std::string& s) { return std::find(selectors.begin(), selectors.end(), s) != selectors.end(); };
+  if (is_selector(name)) return {name, name, ControllerKind::Classical, std::nullopt};
+  const std::string suffix = "-td3";
+  if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) {
+    const std::string selector = name.substr(0, name.size() - suffix.size());
+    if (is_selector(selector)) return {name, selector, ControllerKind::Td3, std::nullopt};
+  }
   if (auto h = parse_sweep_method_name(name)) return {name, "fh", ControllerKind::Classical, h};
   throw ParameterError("--methods", "unknown method '" + name + "'; valid: " + join(benchmark_method_names(), ", "));
 }

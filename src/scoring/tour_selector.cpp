@@ -55,7 +55,7 @@ class TourSelector final : public FrontierSelector {
     previous_.clear();
     for (const int node : tour.order) previous_.push_back(*frontiers[stops[node - 1]].goal);
     std::size_t index = 0;
-    return select_with(frontiers, ctx, [&](const Frontier&) {
+    Selection selection = select_with(frontiers, ctx, [&](const Frontier&) {
       FrontierScore s;
       s.gain_m2 = gains[index];
       if (rank[index] >= 0) s.tour_rank = rank[index];
@@ -63,6 +63,9 @@ class TourSelector final : public FrontierSelector {
       ++index;
       return s;
     });
+    // The goal is the tour's first viewpoint, also where another start would tie with it.
+    if (!tour.order.empty()) selection.chosen = stops[tour.order.front() - 1];
+    return selection;
   }
 
  private:

@@ -51,4 +51,21 @@ cv::Mat draw_frontier_figure(const OccupancyGrid& grid, const std::vector<Fronti
   return img;
 }
 
+cv::Mat draw_frontier_figure(const OccupancyGrid& grid, const std::vector<Frontier>& frontiers, const Pose2& robot,
+                             std::optional<std::size_t> chosen, const std::vector<Vec2>& tour, int scale) {
+  const GridGeometry& g = grid.geometry;
+  if (scale <= 0) scale = readable_scale(g);
+  cv::Mat img = draw_frontier_figure(grid, frontiers, robot, chosen, scale);
+  const cv::Scalar orange(0, 140, 255);
+  cv::Point from = to_pixel(g, robot.position(), scale);
+  for (std::size_t k = 0; k < tour.size(); ++k) {
+    const cv::Point to = to_pixel(g, tour[k], scale);
+    cv::line(img, from, to, orange, std::max(1, scale / 2), cv::LINE_AA);
+    cv::putText(img, std::to_string(k + 1), {to.x + 3, to.y + 12}, cv::FONT_HERSHEY_SIMPLEX, 0.4 + 0.05 * scale, orange, 1,
+                cv::LINE_AA);
+    from = to;
+  }
+  return img;
+}
+
 }  // namespace fhdrl

@@ -150,6 +150,25 @@ TEST_F(FrontiersAppFiles, FindsTheFrontierWritesPngAndHonoursHeuristicFlags) {
   EXPECT_NE(t.output.find(" *    0 "), std::string::npos) << t.output;
 }
 
+TEST_F(FrontiersAppFiles, TourReportsGainAndOrderAndDrawsTheTour) {
+  const fs::path png = dir_ / "tour.png";
+  const RunResult r = run_app("--json --selector tour --map " + yaml_.string() + " --pose 1.5,2.0,0 --png " +
+                                  png.string(),
+                              false);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const nlohmann::json j = nlohmann::json::parse(r.output);
+  ASSERT_EQ(j["frontiers"].size(), 1u);
+  const auto& f = j["frontiers"][0];
+  // The unknown half is 23 x 38 cells of 0.01 m²: the viewpoint sees part of it, within 3.5 m.
+  ASSERT_FALSE(f["gain_m2"].is_null());
+  EXPECT_GT(f["gain_m2"].get<double>(), 1.0);
+  EXPECT_LE(f["gain_m2"].get<double>(), 23 * 38 * 0.01 + 1e-9);
+  EXPECT_EQ(f["tour_rank"].get<int>(), 0);
+  EXPECT_EQ(j["tour"], nlohmann::json::array({0}));
+  EXPECT_EQ(j["chosen"].get<int>(), 0);
+  EXPECT_GT(fs::file_size(png), 100u);
+}
+
 TEST_F(FrontiersAppFiles, SelectorsWithoutDAndOReportNull) {
   const RunResult r = run_app("--json --selector nf --map " + yaml_.string() + " --pose 1.5,2.0,0", false);
   ASSERT_EQ(r.status, 0) << r.output;

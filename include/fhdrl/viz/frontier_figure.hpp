@@ -20,4 +20,9 @@ namespace fhdrl {
 cv::Mat draw_frontier_figure(const OccupancyGrid& grid, const std::vector<Frontier>& frontiers, const Pose2& robot,
                              std::optional<std::size_t> chosen, int scale = 0);
 
+/// The same with a tour drawn over it: a line from the robot through `tour` (map-frame points, in
+/// visiting order), each stop numbered from 1.
+cv::Mat draw_frontier_figure(const OccupancyGrid& grid, const std::vector<Frontier>& frontiers, const Pose2& robot,
+                             std::optional<std::size_t> chosen, const std::vector<Vec2>& tour, int scale = 0);
+
 }  // namespace fhdrl
