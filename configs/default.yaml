@@ -77,7 +77,7 @@ heuristic:
   gain_range_m: 3.5            # gain, tour: unknown area the lidar would see from a viewpoint
   gain_rays: 360
   gain_lambda: 0.25            # utility = gain * exp(-lambda * path distance), 1/m
-  tour_min_gain_m2: 0.25       # tour: viewpoints seeing less are not worth their own visit
+  tour_min_gain_m2: 0.0        # tour: viewpoints seeing less wait until nothing else is left (0: none waits)
   tour_turn_cost_m_per_rad: 0.14  # metres one radian of turning from the heading costs
   tour_exact_max: 12           # viewpoints solved exactly (Held-Karp); beyond: 2-opt + Or-opt
   tour_max_viewpoints: 24      # the nearest this many (by path) make up the tour

@@ -67,40 +67,64 @@ std::vector<int> nearest_neighbour(const TourCosts& cost) {
   return order;
 }
 
-// One improving 2-opt move (reverse order[i..k]) or Or-opt move (a run of 1-3 nodes elsewhere,
-// either way round); false when none gains.
-bool improve_once(const TourCosts& cost, std::vector<int>& order, double& current) {
-  const int n = static_cast<int>(order.size());
-  for (int i = 0; i < n; ++i)
-    for (int k = i + 1; k < n; ++k) {
-      std::vector<int> candidate = order;
-      std::reverse(candidate.begin() + i, candidate.begin() + k + 1);
-      const double c = open_tour_cost(cost, candidate);
-      if (c < current - 1e-12) {
-        order.swap(candidate), current = c;
-        return true;
+// The moves are costed by the edges they change, in O(1) each: costs between nodes >= 1 are taken
+// as symmetric (path distances are), so a reversed run costs what it did; the start's row may be
+// anything, since no move ever traverses an edge into node 0.
+struct LocalSearch {
+  const TourCosts& cost;
+  std::vector<int>& order;
+
+  int at(int i) const { return i < 0 ? 0 : order[i]; }
+  double edge(int from, int to) const { return to < 0 ? 0.0 : cost[from][to]; }
+
+  // Reverse order[i..k]: the edges into order[i] and out of order[k] change.
+  bool two_opt() {
+    const int n = static_cast<int>(order.size());
+    for (int i = 0; i < n; ++i)
+      for (int k = i + 1; k < n; ++k) {
+        const int p = at(i - 1), next = k + 1 < n ? order[k + 1] : -1;
+        const double delta = edge(p, order[k]) + edge(order[i], next) - edge(p, order[i]) - edge(order[k], next);
+        if (delta < -1e-9) {
+          std::reverse(order.begin() + i, order.begin() + k + 1);
+          return true;
+        }
       }
-    }
-  for (int len = 1; len <= 3; ++len)
+    return false;
+  }
+
+  // Move the run order[i..i+len-1], either way round, to another place.
+  bool or_opt(int len) {
+    const int n = static_cast<int>(order.size());
     for (int i = 0; i + len <= n; ++i) {
-      std::vector<int> rest = order;
-      const std::vector<int> run(order.begin() + i, order.begin() + i + len);
-      rest.erase(rest.begin() + i, rest.begin() + i + len);
-      for (int at = 0; at <= static_cast<int>(rest.size()); ++at) {
-        for (int reversed = 0; reversed < 2; ++reversed) {
-          std::vector<int> candidate = rest;
-          candidate.insert(candidate.begin() + at, run.begin(), run.end());
-          if (reversed) std::reverse(candidate.begin() + at, candidate.begin() + at + len);
-          const double c = open_tour_cost(cost, candidate);
-          if (c < current - 1e-12) {
-            order.swap(candidate), current = c;
+      const int first = order[i], last = order[i + len - 1];
+      const int p = at(i - 1), next = i + len < n ? order[i + len] : -1;
+      const double removed = edge(p, first) + edge(last, next) - edge(p, next);
+      const int rest = n - len;
+      auto rest_at = [&](int j) { return j < 0 ? 0 : (j < i ? order[j] : order[j + len]); };
+      for (int j = 0; j <= rest; ++j) {
+        if (j == i) continue;  // where it came from
+        const int a = rest_at(j - 1), b = j < rest ? rest_at(j) : -1;
+        for (const bool reversed : {false, true}) {
+          const int head = reversed ? last : first, tail = reversed ? first : last;
+          const double added = edge(a, head) + edge(tail, b) - edge(a, b);
+          if (added - removed < -1e-9) {
+            std::vector<int> run(order.begin() + i, order.begin() + i + len);
+            if (reversed) std::reverse(run.begin(), run.end());
+            order.erase(order.begin() + i, order.begin() + i + len);
+            order.insert(order.begin() + j, run.begin(), run.end());
             return true;
           }
         }
       }
     }
-  return false;
-}
+    return false;
+  }
+
+  void run() {
+    while (two_opt() || or_opt(1) || or_opt(2) || or_opt(3)) {
+    }
+  }
+};
 
 bool is_permutation_of_nodes(const std::vector<int>& order, int nodes) {
   if (static_cast<int>(order.size()) != nodes - 1) return false;
@@ -146,8 +170,8 @@ OpenTour solve_open_tour(const TourCosts& cost, int exact_max, const std::vector
     tour.order = warm_start;
     tour.cost = open_tour_cost(cost, warm_start);
   }
-  while (improve_once(cost, tour.order, tour.cost)) {
-  }
+  LocalSearch{cost, tour.order}.run();
+  tour.cost = open_tour_cost(cost, tour.order);
   return tour;
 }
 

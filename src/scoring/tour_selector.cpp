@@ -47,9 +47,13 @@ class TourSelector final : public FrontierSelector {
     const OpenTour tour = solve_open_tour(cost, c_.tour_exact_max, warm_start(frontiers, stops));
     std::vector<double> h(frontiers.size(), kInf);
     std::vector<int> rank(frontiers.size(), -1);
+    // h = the cost of the tour that starts at that viewpoint, less what every such tour shares with
+    // the best one (its part after the first leg): the first stop's h is the cost of getting there,
+    // on the scale of a nearest-frontier distance, so the loop's hysteresis means the same here.
+    const double shared = tour.order.empty() ? 0.0 : tour.cost - cost[0][tour.order.front()];
     for (std::size_t p = 0; p < tour.order.size(); ++p) {
       const std::size_t f = stops[tour.order[p] - 1];
-      h[f] = cost_starting_with(cost, tour, p);
+      h[f] = cost_starting_with(cost, tour, p) - shared;
       rank[f] = static_cast<int>(p);
     }
     previous_.clear();

@@ -25,9 +25,11 @@ struct HeuristicConfig {
   double gain_range_m = 3.5;   ///< the lidar's range, metres
   int gain_rays = 360;         ///< rays cast from each viewpoint
   double gain_lambda = 0.25;   ///< 1/metres: a viewpoint 4 m farther must see e times more
-  /// tour: viewpoints that see less unknown area than this (m²) are not worth a visit of their own
-  /// (they are still visited when nothing else is left).
-  double tour_min_gain_m2 = 0.25;
+  /// tour: viewpoints that see less unknown area than this (m²) are left out of the tour until
+  /// nothing else is left. 0 (the default) makes every frontier a stop: exploration has to clear
+  /// them all anyway, and leaving the small ones behind means coming back for them (0.25 m²
+  /// travelled 1.24x nearest-frontier's distance on scenarios II-III, seeds 1-3; 0: 0.95x).
+  double tour_min_gain_m2 = 0.0;
   /// tour: metres of travel one radian of turning from the robot's heading costs (the waffle_pi
   /// covers 0.26 m in the time it turns 1.82 rad: 0.14 m/rad).
   double tour_turn_cost_m_per_rad = 0.14;
