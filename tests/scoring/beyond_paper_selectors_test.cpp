@@ -235,12 +235,14 @@ TEST(TourSelector, GoesWhereTheWholeTourIsShortestNotToTheNearest) {
   const Selection tour = make_selector("tour")->select(w.frontiers, ctx);
   ASSERT_TRUE(tour.chosen);
   EXPECT_EQ(*tour.chosen, 1u);
-  EXPECT_NEAR(tour.scores[1].h, 7.2 + 0.14 * M_PI, 1e-9);
+  // h = the tour starting there, less the part every such tour shares with the best one (its 6.1 m
+  // after the first leg): B's h is its first leg, 1.1 m plus the turn.
+  EXPECT_NEAR(tour.scores[1].h, 1.1 + 0.14 * M_PI, 1e-9);
   EXPECT_EQ(tour.scores[1].tour_rank, 0);
   EXPECT_EQ(tour.scores[0].tour_rank, 1);
   EXPECT_EQ(tour.scores[2].tour_rank, 2);
-  // Starting at A instead, the rest in tour order (B, D): 1.0 + 2.1 + 6.1 = 9.2 m, no turn.
-  EXPECT_NEAR(tour.scores[0].h, 9.2, 1e-9);
+  // Starting at A instead, the rest in tour order (B, D): 1.0 + 2.1 + 6.1 = 9.2 m, no turn: h 9.2 − 6.1.
+  EXPECT_NEAR(tour.scores[0].h, 9.2 - 6.1, 1e-9);
 }
 
 TEST(TourSelector, KeepsItsOrderBetweenEqualToursWhateverTheFrontierOrder) {
