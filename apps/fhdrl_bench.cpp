@@ -3,6 +3,7 @@
 // the FH heuristic's alpha, beta, gamma.
 #include <fhdrl/benchmark/jobs.hpp>
 #include <fhdrl/benchmark/progress.hpp>
+#include <fhdrl/benchmark/reference_tour.hpp>
 #include <fhdrl/benchmark/reports.hpp>
 #include <fhdrl/benchmark/run_settings.hpp>
 #include <fhdrl/benchmark/runner.hpp>
@@ -40,6 +41,10 @@ const char* const kDescription =
     "combine shard directories with --merge DIR1,DIR2 --out D (duplicates must agree).\n\n"
     "Sweep: --sweep alpha=1.0:1.6:2.5,beta=3:4.9:8,gamma=0.2:0.4:0.5 (or one --sweep per parameter) runs\n"
     "selector fh with every combination and writes DIR/sweep.md and sweep.csv ranked by mean time.\n\n"
+    "Reference: --reference also computes, for every map and seed, the full-knowledge reference tour from\n"
+    "the trials' start (see fhdrl_reference; an UPPER bound on the optimal watchman route, not a lower\n"
+    "bound), writes DIR/reference.csv and adds the column \"dist ÷ reference\" (mean over seeds of trial\n"
+    "distance / reference distance) to table.md.\n\n"
     "Example:\n  fhdrl_bench --maps data/maps/scenario1.yaml,data/maps/scenario2.yaml --methods fh,nf --seeds 3 --out out/b";
 
 struct BenchArgs {
@@ -48,7 +53,7 @@ struct BenchArgs {
   int seeds = 10;
   int jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::optional<double> time_limit;
-  bool retry_failed = false, no_figures = false;
+  bool retry_failed = false, no_figures = false, reference = false;
 };
 
 void add_options(CLI::App& app, BenchArgs& a) {
@@ -64,12 +69,25 @@ void add_options(CLI::App& app, BenchArgs& a) {
   app.add_option("--merge", a.merge, "comma-separated run directories to merge into --out");
   app.add_flag("--retry-failed", a.retry_failed, "rerun trials recorded as failed");
   app.add_flag("--no-figures", a.no_figures, "skip the PNG figures");
+  app.add_flag("--reference", a.reference,
+               "also compute the full-knowledge reference tour per map and seed (an upper bound on the optimal "
+               "watchman route): DIR/reference.csv and a dist ÷ reference column in table.md");
   app.add_option("--out", a.out_dir, "output directory")->required();
+}
+
+// The reports, with the reference tours of every (map, seed) in the rows when --reference asks.
+void write_reports(const BenchArgs& a, const std::vector<fhdrl::TrialRow>& rows, const fhdrl::ExplorationConfig& config,
+                   bool figures) {
+  if (!a.reference) return fhdrl::write_benchmark_reports(rows, a.out_dir, figures);
+  const auto references = fhdrl::benchmark_references(rows, config, a.jobs);
+  fhdrl::write_benchmark_reports(rows, a.out_dir, figures, &references);
 }
 
 int merge_runs(const BenchArgs& a) {
   const auto rows = fhdrl::merge_benchmark_dirs(fhdrl::split_nonempty(a.merge, ','), a.out_dir);
-  fhdrl::write_benchmark_reports(rows, a.out_dir, !a.no_figures);
+  fhdrl::ExplorationConfig config;
+  if (a.reference && !a.config_path.empty()) config = fhdrl::load_exploration_config(a.config_path);
+  write_reports(a, rows, config, !a.no_figures);
   std::cerr << "merged " << rows.size() << " trials into " << a.out_dir << "/ (trials.csv, table.md, figures/)\n";
   return fhdrl::app::kExitOk;
 }
@@ -126,7 +144,7 @@ int run_trials(BenchArgs a) {
   const auto start = std::chrono::steady_clock::now();
   const auto rows = fhdrl::run_benchmark(trials, config, options);
   bar.finish();
-  fhdrl::write_benchmark_reports(rows, a.out_dir, !a.no_figures && a.sweeps.empty());
+  write_reports(a, rows, config, !a.no_figures && a.sweeps.empty());
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cerr << "fhdrl_bench: " << last.done - last.skipped << " trials run, " << last.skipped << " already done, "
             << last.failed << " failed, in " << fhdrl::format_clock(wall) << "; table in " << a.out_dir << "/table.md"

@@ -7,11 +7,13 @@
 
 namespace fhdrl {
 
-void write_benchmark_reports(const std::vector<TrialRow>& rows, const std::string& out_dir, bool figures) {
+void write_benchmark_reports(const std::vector<TrialRow>& rows, const std::string& out_dir, bool figures,
+                             const std::vector<ReferenceRow>* references) {
   const auto methods = methods_in(rows);
   const auto maps = maps_in(rows);
-  const auto stats = summarize_trials(rows, methods, maps);
-  write_file_atomically(out_dir + "/table.md", table_markdown(stats, methods, maps));
+  const auto stats = summarize_trials(rows, methods, maps, references);
+  if (references) write_file_atomically(out_dir + "/reference.csv", reference_csv(*references));
+  write_file_atomically(out_dir + "/table.md", table_markdown(stats, methods, maps, references != nullptr));
   write_file_atomically(out_dir + "/table.csv", table_csv(stats));
   if (has_sweep_rows(rows)) {
     write_file_atomically(out_dir + "/sweep.md", sweep_markdown(rows));

@@ -77,7 +77,8 @@ const MethodMapStats* find_stats(const std::vector<MethodMapStats>& stats, const
 }
 
 std::vector<MethodMapStats> summarize_trials(const std::vector<TrialRow>& rows, const std::vector<std::string>& methods,
-                                             const std::vector<std::string>& maps) {
+                                             const std::vector<std::string>& maps,
+                                             const std::vector<ReferenceRow>* references) {
   std::vector<MethodMapStats> out;
   for (const std::string& method : methods)
     for (const std::string& map : maps) {
@@ -90,6 +91,16 @@ std::vector<MethodMapStats> summarize_trials(const std::vector<TrialRow>& rows, 
     if (nf->distance_m.mean != 0.0) s.distance_ratio_nf = s.distance_m.mean / nf->distance_m.mean;
     if (nf->time_s.mean != 0.0) s.time_ratio_nf = s.time_s.mean / nf->time_s.mean;
   }
+  if (references)
+    for (MethodMapStats& s : out) {
+      std::vector<double> ratios;
+      for (const TrialRow& r : rows) {
+        if (r.failed || r.method != s.method || r.map != s.map) continue;
+        for (const ReferenceRow& ref : *references)
+          if (ref.map == r.map && ref.seed == r.seed && ref.distance_m > 0.0) ratios.push_back(r.distance_m / ref.distance_m);
+      }
+      if (!ratios.empty()) s.distance_ratio_reference = sample_stats(ratios).mean;
+    }
   return out;
 }
 

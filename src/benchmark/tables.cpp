@@ -82,20 +82,29 @@ void quantity_block(std::ostringstream& md, const Quantity& q, const std::vector
 std::string optional_fixed(const std::optional<double>& v) { return v ? format_fixed(*v, 2) : "–"; }
 
 // Completed/total trials (and failed ones) with the mean/mean ratios to nf, per map.
+// With the reference, also the mean per-seed ratio to the full-knowledge reference tour.
 void ratio_block(std::ostringstream& md, const std::vector<MethodMapStats>& stats, const std::vector<std::string>& methods,
-                 const std::vector<std::string>& maps) {
+                 const std::vector<std::string>& maps, bool with_reference) {
   md << "## Trials and ratios to nf (mean/mean)\n\n";
-  table_header(md, maps, " n | dist/nf | time/nf |", 3);
+  if (with_reference)
+    md << "`dist ÷ reference`: the mean over seeds of the trial's distance / the full-knowledge reference tour's "
+          "distance from the same start (reference.csv). The reference is an upper bound on the optimal watchman "
+          "route (a heuristic route that knew the map), not a lower bound, so a ratio below 1 can happen.\n\n";
+  if (with_reference)
+    table_header(md, maps, " n | dist/nf | time/nf | dist ÷ reference |", 4);
+  else
+    table_header(md, maps, " n | dist/nf | time/nf |", 3);
   for (const std::string& method : methods) {
     md << "| " << method_label(method) << " |";
     for (const std::string& map : maps) {
       const MethodMapStats* s = find_stats(stats, method, map);
       if (!s) {
-        md << " – | – | – |";
+        md << (with_reference ? " – | – | – | – |" : " – | – | – |");
         continue;
       }
       md << " " << s->completed << "/" << s->trials << (s->failed ? " (" + std::to_string(s->failed) + " failed)" : "")
          << " | " << optional_fixed(s->distance_ratio_nf) << " | " << optional_fixed(s->time_ratio_nf) << " |";
+      if (with_reference) md << " " << optional_fixed(s->distance_ratio_reference) << " |";
     }
     md << "\n";
   }
@@ -132,7 +141,7 @@ void paper_block(std::ostringstream& md, const std::vector<MethodMapStats>& stat
 }  // namespace
 
 std::string table_markdown(const std::vector<MethodMapStats>& stats, const std::vector<std::string>& methods,
-                           const std::vector<std::string>& maps) {
+                           const std::vector<std::string>& maps, bool with_reference) {
   std::ostringstream md;
   md << "# Exploration benchmark\n\n"
      << "Per method (rows) and map (column groups), over the trials that did not fail: avg, min, max and "
@@ -143,7 +152,7 @@ std::string table_markdown(const std::vector<MethodMapStats>& stats, const std::
                                  {"Exploration rate (%)", &MethodMapStats::exploration_rate, 1},
                                  {"Collisions (contact episodes per trial)", &MethodMapStats::collisions, 2}};
   for (const Quantity& q : quantities) quantity_block(md, q, stats, methods, maps);
-  ratio_block(md, stats, methods, maps);
+  ratio_block(md, stats, methods, maps, with_reference);
   paper_block(md, stats, methods, maps);
   return md.str();
 }

@@ -1,4 +1,5 @@
 #include <fhdrl/core/error.hpp>
+#include <fhdrl/core/text.hpp>
 #include <fhdrl/io/atomic_file.hpp>
 #include <fhdrl/io/csv.hpp>
 #include <fhdrl/learning/td3_trainer.hpp>
@@ -56,11 +57,7 @@ std::string stem_of(const std::string& out_path) {
   return (p.parent_path() / p.stem()).string();
 }
 
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+std::string fmt(double v) { return format_general(v, 6); }
 
 std::ofstream open_csv(const std::string& path, bool append, const std::vector<std::string>& header) {
   const bool exists = std::filesystem::exists(path);

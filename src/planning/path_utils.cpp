@@ -17,30 +17,13 @@ double path_length(const Path& path) {
 bool segment_clear(const Costmap& costmap, const Vec2& a, const Vec2& b, int cost_limit) {
   const GridGeometry& geo = costmap.geometry;
   auto clear = [&](Cell c) { return geo.contains(c) && static_cast<int>(costmap.at(c)) < cost_limit; };
-  // The segment in cell units, touching both neighbours where it passes exactly through a cell
-  // corner, so the check is a supercover.
+  // The segment in cell units, and its end cell checked first (the cheap early exit).
   const double ax = (a.x() - geo.origin.x()) / geo.resolution;
   const double ay = (a.y() - geo.origin.y()) / geo.resolution;
   const double bx = (b.x() - geo.origin.x()) / geo.resolution;
   const double by = (b.y() - geo.origin.y()) / geo.resolution;
-  GridRay ray = GridRay::in_cells(ax, ay, bx - ax, by - ay);
-  const Cell end{static_cast<int>(std::floor(bx)), static_cast<int>(std::floor(by))};
-  if (!clear(ray.cell) || !clear(end)) return false;
-  constexpr double kCornerEps = 1e-9;
-  int steps_left = std::abs(end.x - ray.cell.x) + std::abs(end.y - ray.cell.y);
-  while (steps_left > 0) {
-    if (std::abs(ray.t_x - ray.t_y) < kCornerEps) {
-      const Cell c = ray.cell;
-      if (!clear({c.x + ray.step_x, c.y}) || !clear({c.x, c.y + ray.step_y})) return false;
-      ray.advance_both();
-      steps_left -= 2;
-    } else {
-      ray.advance();
-      --steps_left;
-    }
-    if (!clear(ray.cell)) return false;
-  }
-  return true;
+  if (!clear({static_cast<int>(std::floor(bx)), static_cast<int>(std::floor(by))})) return false;
+  return walk_supercover(ax, ay, bx, by, clear);
 }
 
 Path simplify_path(const Path& path, const Costmap& costmap, int cost_limit) {

@@ -5,9 +5,10 @@
 //
 // Costs: robot -> viewpoint is the detector's path distance plus a turn cost for the bearing off
 // the robot's heading; viewpoint -> viewpoint is the path distance from a field bounded to the
-// other viewpoints (PathDistanceField::compute_until), reused for tour_distance_reuse selections
-// while both viewpoints stay. Per selection that is at most one bounded field per new viewpoint,
+// other viewpoints (PathDistanceField::compute_until) — or the octile distance when the straight
+// line between them is clear — reused for tour_distance_reuse selections while both stay. Per selection that is at most one bounded field per new viewpoint,
 // and a solve of O(2^n · n²) for n <= tour_exact_max, else O(n^4) per local-search pass.
+#include <fhdrl/core/grid_line.hpp>
 #include <fhdrl/scoring/information_gain.hpp>
 #include <fhdrl/scoring/tour.hpp>
 
@@ -105,8 +106,15 @@ class TourSelector final : public FrontierSelector {
     for (std::size_t a = 0; a < n; ++a) {
       const Cell from = *frontiers[stops[a]].goal_cell;
       std::vector<Cell> missing;
-      for (std::size_t b = a + 1; b < n; ++b)
-        if (!fresh(g, from, *frontiers[stops[b]].goal_cell)) missing.push_back(*frontiers[stops[b]].goal_cell);
+      for (std::size_t b = a + 1; b < n; ++b) {
+        const Cell to = *frontiers[stops[b]].goal_cell;
+        if (fresh(g, from, to)) continue;
+        if (in_line_of_sight(ctx.costmap, from, to)) {
+          pairs_[key(g, from, to)] = {octile_m(g, from, to), selections_};
+        } else {
+          missing.push_back(to);
+        }
+      }
       if (!missing.empty()) {
         field_.compute_until(ctx.costmap, g.center(from), missing);
         for (const Cell& to : missing) pairs_[key(g, from, to)] = {field_.at(to), selections_};
@@ -118,6 +126,19 @@ class TourSelector final : public FrontierSelector {
     }
     forget_stale();
     return cost;
+  }
+
+  // Every cell the straight line between the two cell centres touches is traversable: the path
+  // distance is then the octile distance (the 8-connected grid's staircase), no field needed.
+  static bool in_line_of_sight(const Costmap& costmap, Cell a, Cell b) {
+    const GridGeometry& g = costmap.geometry;
+    return walk_supercover(a.x + 0.5, a.y + 0.5, b.x + 0.5, b.y + 0.5,
+                           [&](Cell c) { return g.contains(c) && Costmap::traversable(costmap.at(c)); });
+  }
+
+  static double octile_m(const GridGeometry& g, Cell a, Cell b) {
+    const int dx = std::abs(a.x - b.x), dy = std::abs(a.y - b.y);
+    return g.resolution * (std::max(dx, dy) + (std::sqrt(2.0) - 1.0) * std::min(dx, dy));
   }
 
   static std::pair<std::size_t, std::size_t> key(const GridGeometry& g, Cell a, Cell b) {

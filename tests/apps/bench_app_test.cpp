@@ -162,5 +162,23 @@ TEST_F(BenchApp, ExitStatusIsTwoForFailedTrialsAndOneForBadInput) {
   EXPECT_NE(read_file(bad_log).find("--methods"), std::string::npos) << read_file(bad_log);
 }
 
+TEST_F(BenchApp, ReferenceWritesTheToursAndTheRatioColumn) {
+  const std::string out = (dir_ / "reference").string(), log = (dir_ / "reference.log").string();
+  ASSERT_EQ(wait_exit(spawn({"--maps", scenario1(), "--methods", "nf", "--seeds", "1", "--jobs", "1", "--time-limit",
+                             "300", "--no-figures", "--reference", "--out", out},
+                            log)),
+            0)
+      << read_file(log);
+  ASSERT_TRUE(fs::exists(out + "/reference.csv")) << read_file(log);
+  const std::string csv = read_file(out + "/reference.csv");
+  ASSERT_EQ(csv.rfind("map,seed,reference_distance_m,reference_time_s,viewpoints\nscenario1,1,", 0), 0u) << csv;
+  const std::string line = csv.substr(csv.find('\n') + 1);
+  const std::size_t field = line.find(',', line.find(',') + 1) + 1;  // after map and seed
+  EXPECT_GT(std::stod(line.substr(field)), 0.0) << csv;
+  const std::string table = read_file(out + "/table.md");
+  EXPECT_NE(table.find("dist ÷ reference"), std::string::npos) << table;
+  EXPECT_NE(table.find("upper bound on the optimal watchman route"), std::string::npos) << table;
+}
+
 }  // namespace
 }  // namespace fhdrl

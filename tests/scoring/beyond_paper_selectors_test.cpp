@@ -10,6 +10,8 @@
 #include <fhdrl/scoring/occupancy_score.hpp>
 #include <fhdrl/scoring/tour.hpp>
 
+#include "scoring/scoring_maps.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -68,17 +70,7 @@ TEST(ExploreLiteSelector, ItsCostByHandAndItsMinimumSize) {
 
 TEST(FhPathSelector, TheFormulaWithThePathDistance) {
   // The wall at x = 3 makes the left frontier's path much longer than its straight line.
-  const OccupancyGrid grid = grid_from_ascii(R"(
-    #########??####
-    #?.#..........#
-    #?.#..........#
-    #..#..........#
-    #..#..........#
-    #..#..........#
-    #.............#
-    ###############
-  )",
-                                             1.0);
+  const OccupancyGrid grid = grid_from_ascii(test::kDetourMap, 1.0);
   const Costmap cm = plain_costmap(grid);
   const Pose2 robot{4.5, 5.5, 0.0};
   FrontierDetector det(FrontierConfig{0.0, 1.5, 0.5, 1.0});

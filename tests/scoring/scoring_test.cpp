@@ -6,6 +6,8 @@
 #include <fhdrl/scoring/heuristic_config.hpp>
 #include <fhdrl/scoring/occupancy_score.hpp>
 
+#include "scoring/scoring_maps.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -269,17 +271,7 @@ TEST(Selectors, FhPrefersTheClosedFrontierOfTheCaseStudyNfTheNearDoorGap) {
 TEST(Selectors, NfUsesPathNotEuclideanDistance) {
   // A (left) is Euclidean-nearer to the robot at (4,5) but the wall at x = 3 forces a detour;
   // B (top, x = 9..10) is farther as the crow flies and nearer by path. 1 m cells.
-  const OccupancyGrid grid = grid_from_ascii(R"(
-    #########??####
-    #?.#..........#
-    #?.#..........#
-    #..#..........#
-    #..#..........#
-    #..#..........#
-    #.............#
-    ###############
-  )",
-                                             1.0);
+  const OccupancyGrid grid = grid_from_ascii(test::kDetourMap, 1.0);
   const Costmap cm = hand_costmap(grid);
   Costmap plain = cm;
   for (auto& v : plain.data)

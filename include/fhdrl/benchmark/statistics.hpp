@@ -1,6 +1,7 @@
 #pragma once
 /// Statistics of a run's trials per (method, map): avg, min, max and sigma of distance, time,
 /// exploration rate and collisions, and the ratios to nf.
+#include <fhdrl/benchmark/reference_tour.hpp>
 #include <fhdrl/benchmark/trials_csv.hpp>
 
 #include <optional>
@@ -33,12 +34,17 @@ struct MethodMapStats {
   SampleStats collisions;
   std::optional<double> distance_ratio_nf;  ///< mean distance / nf's mean distance on the map
   std::optional<double> time_ratio_nf;      ///< mean time / nf's mean time on the map
+  /// Mean over the trials of distance / the reference tour's distance of the trial's seed (only
+  /// with references; the reference is an upper bound on the optimal watchman route).
+  std::optional<double> distance_ratio_reference;
 };
 
 /// Groups per (method, map) in the given orders (methods/maps absent from rows are skipped).
-/// Failed trials count in `trials` and `failed` only. Ratios need nf with a nonzero mean.
+/// Failed trials count in `trials` and `failed` only. Ratios need nf with a nonzero mean; the
+/// reference ratio needs `references` (may be null) with a positive distance for the trial's seed.
 std::vector<MethodMapStats> summarize_trials(const std::vector<TrialRow>& rows, const std::vector<std::string>& methods,
-                                             const std::vector<std::string>& maps);
+                                             const std::vector<std::string>& maps,
+                                             const std::vector<ReferenceRow>* references = nullptr);
 
 /// The group of (method, map) in `stats`, or nullptr.
 const MethodMapStats* find_stats(const std::vector<MethodMapStats>& stats, const std::string& method,

@@ -91,6 +91,32 @@ struct GridRay {
   }
 };
 
+/// Visits every cell the segment from (ax, ay) to (bx, by) touches, in cell units (cell (i, j) spans
+/// [i, i+1) x [j, j+1)), from the first cell to the last: a supercover, so where the segment passes
+/// exactly through a cell corner (within 1e-9) both side cells are visited before the diagonal one.
+/// `visit(cell)` returns false to stop; returns false when visit stopped the walk.
+template <typename Visit>
+bool walk_supercover(double ax, double ay, double bx, double by, Visit&& visit) {
+  GridRay ray = GridRay::in_cells(ax, ay, bx - ax, by - ay);
+  const Cell end{static_cast<int>(std::floor(bx)), static_cast<int>(std::floor(by))};
+  if (!visit(ray.cell)) return false;
+  constexpr double kCornerEps = 1e-9;
+  int steps_left = std::abs(end.x - ray.cell.x) + std::abs(end.y - ray.cell.y);
+  while (steps_left > 0) {
+    if (std::abs(ray.t_x - ray.t_y) < kCornerEps) {
+      const Cell c = ray.cell;
+      if (!visit(Cell{c.x + ray.step_x, c.y}) || !visit(Cell{c.x, c.y + ray.step_y})) return false;
+      ray.advance_both();
+      steps_left -= 2;
+    } else {
+      ray.advance();
+      --steps_left;
+    }
+    if (!visit(ray.cell)) return false;
+  }
+  return true;
+}
+
 /// Visits the cells of the 8-connected Bresenham line from a to b, both included, in order;
 /// `visit(cell)` returns false to stop. Returns false when visit stopped the walk.
 template <typename Visit>
