@@ -149,7 +149,10 @@ int run_trials(BenchArgs a) {
   std::cerr << "fhdrl_bench: " << last.done - last.skipped << " trials run, " << last.skipped << " already done, "
             << last.failed << " failed, in " << fhdrl::format_clock(wall) << "; table in " << a.out_dir << "/table.md"
             << (a.sweeps.empty() ? "" : ", ranking in " + a.out_dir + "/sweep.md") << "\n";
-  return last.failed > 0 ? fhdrl::app::kExitTrialsFailed : fhdrl::app::kExitOk;
+  // Exit 2 when any trial of the run failed or ended without completing (time limit, stuck): the
+  // same rule as fhdrl_explore's.
+  const bool all_completed = std::all_of(rows.begin(), rows.end(), [](const fhdrl::TrialRow& r) { return r.completed; });
+  return last.failed > 0 || !all_completed ? fhdrl::app::kExitTrialsFailed : fhdrl::app::kExitOk;
 }
 
 }  // namespace

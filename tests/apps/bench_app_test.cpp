@@ -88,6 +88,13 @@ class BenchApp : public ::testing::Test {
   fs::path dir_;
 };
 
+// The exit-status rule: 2 when a trial failed or did not complete, else 0.
+int expected_exit(const std::vector<TrialRow>& rows) {
+  for (const TrialRow& r : rows)
+    if (!r.completed || r.failed) return 2;
+  return 0;
+}
+
 TEST_F(BenchApp, KilledMidwayThenRerunHasEveryTrialOnce) {
   const std::string out = (dir_ / "run").string(), csv = out + "/trials.csv";
   const pid_t pid = spawn(args(out), (dir_ / "first.log").string());
@@ -107,8 +114,10 @@ TEST_F(BenchApp, KilledMidwayThenRerunHasEveryTrialOnce) {
   const std::size_t after_kill = complete_rows(csv);
   ASSERT_LT(after_kill, 8u) << "every trial was done before the kill; the test proves nothing";
 
-  EXPECT_EQ(wait_exit(spawn(args(out), (dir_ / "second.log").string())), 0) << read_file((dir_ / "second.log").string());
+  // 60 s is too short for most scenario I runs to complete: the run reports that with exit 2.
+  const int second = wait_exit(spawn(args(out), (dir_ / "second.log").string()));
   const auto rows = read_trials_csv(csv);
+  EXPECT_EQ(second, expected_exit(rows)) << read_file((dir_ / "second.log").string());
   std::map<std::tuple<std::string, std::string, std::uint64_t>, int> count;
   for (const auto& r : rows) ++count[{r.map, r.method, r.seed}];
   EXPECT_EQ(rows.size(), 8u);
@@ -121,8 +130,10 @@ TEST_F(BenchApp, KilledMidwayThenRerunHasEveryTrialOnce) {
 
 TEST_F(BenchApp, ShardsMergeIntoTheWholeRun) {
   const std::string a = (dir_ / "a").string(), b = (dir_ / "b").string(), m = (dir_ / "m").string();
-  ASSERT_EQ(wait_exit(spawn(args(a, "1/2"), (dir_ / "a.log").string())), 0) << read_file((dir_ / "a.log").string());
-  ASSERT_EQ(wait_exit(spawn(args(b, "2/2"), (dir_ / "b.log").string())), 0);
+  const int exit_a = wait_exit(spawn(args(a, "1/2"), (dir_ / "a.log").string()));
+  ASSERT_EQ(exit_a, expected_exit(read_trials_csv(a + "/trials.csv"))) << read_file((dir_ / "a.log").string());
+  const int exit_b = wait_exit(spawn(args(b, "2/2"), (dir_ / "b.log").string()));
+  ASSERT_EQ(exit_b, expected_exit(read_trials_csv(b + "/trials.csv")));
   EXPECT_EQ(read_trials_csv(a + "/trials.csv").size(), 4u);
   EXPECT_EQ(read_trials_csv(b + "/trials.csv").size(), 4u);
   ASSERT_EQ(wait_exit(spawn({"--merge", a + "," + b, "--out", m}, (dir_ / "m.log").string())), 0)
