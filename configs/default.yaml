@@ -81,7 +81,8 @@ heuristic:
   tour_turn_cost_m_per_rad: 0.14  # metres one radian of turning from the heading costs
   tour_exact_max: 12           # viewpoints solved exactly (Held-Karp); beyond: 2-opt + Or-opt
   tour_max_viewpoints: 24      # the nearest this many (by path) make up the tour
-  tour_distance_reuse: 5       # selections a viewpoint-to-viewpoint distance is reused
+  tour_distance_reuse: 50      # selections a viewpoint-to-viewpoint distance is reused
+  tour_neighbours: 8           # exact distances to each viewpoint's nearest; others via the robot
 controller:                    # Regulated Pure Pursuit (Nav2's parameter names)
   max_linear_vel: 0.26         # m/s, from robot.max_v
   max_angular_vel: 1.82        # rad/s, from robot.max_omega

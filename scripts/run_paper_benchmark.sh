@@ -38,8 +38,8 @@ echo "table:   $OUT/table.md (and table.csv)"
 echo "figures: $OUT/figures/ (per map: distance_by_time, rate_by_distance, rate_by_time, paths)"
 echo "trials:  $OUT/trials.csv and $OUT/trials/<map>/<method>/seed_<n>/"
 printf 'wall time: %dm%02ds on %s jobs (%s cores)\n' $((elapsed / 60)) $((elapsed % 60)) "$JOBS" "$(nproc)"
-# Exit status as fhdrl_bench's: 0 all trials done, 1 bad input, 2 some trials failed, 3 internal error.
+# Exit status as fhdrl_bench's: 0 every trial completed, 1 bad input, 2 some trial failed or did not complete, 3 internal error.
 if [[ $rc -eq 2 ]]; then
-  echo "some trials failed: see the status and error columns of $OUT/trials.csv (rerun with --retry-failed)" >&2
+  echo "some trials failed or did not complete: see the status, completed and error columns of $OUT/trials.csv (rerun failed ones with --retry-failed)" >&2
 fi
 exit $rc

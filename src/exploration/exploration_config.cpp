@@ -210,6 +210,7 @@ void add_heuristic_fields(FieldTable& t, ExplorationConfig& c) {
   t.add("heuristic", "tour_exact_max", c.heuristic.tour_exact_max);
   t.add("heuristic", "tour_max_viewpoints", c.heuristic.tour_max_viewpoints);
   t.add("heuristic", "tour_distance_reuse", c.heuristic.tour_distance_reuse);
+  t.add("heuristic", "tour_neighbours", c.heuristic.tour_neighbours);
 }
 
 void add_collision_fields(FieldTable& t, const std::string& section, CollisionCheckConfig& c) {

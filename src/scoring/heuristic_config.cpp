@@ -34,6 +34,7 @@ void HeuristicConfig::validate() const {
   require(tour_max_viewpoints >= 1 && tour_max_viewpoints <= 1000, "HeuristicConfig.tour_max_viewpoints",
           "in [1, 1000]", tour_max_viewpoints);
   require(tour_distance_reuse >= 1, "HeuristicConfig.tour_distance_reuse", ">= 1", tour_distance_reuse);
+  require(tour_neighbours >= 1, "HeuristicConfig.tour_neighbours", ">= 1", tour_neighbours);
 }
 
 }  // namespace fhdrl

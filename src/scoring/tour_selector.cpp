@@ -4,10 +4,11 @@
 // by an open tour from the robot, and the robot drives to the tour's first viewpoint.
 //
 // Costs: robot -> viewpoint is the detector's path distance plus a turn cost for the bearing off
-// the robot's heading; viewpoint -> viewpoint is the path distance from a field bounded to the
-// other viewpoints (PathDistanceField::compute_until) — or the octile distance when the straight
-// line between them is clear — reused for tour_distance_reuse selections while both stay. Per selection that is at most one bounded field per new viewpoint,
-// and a solve of O(2^n · n²) for n <= tour_exact_max, else O(n^4) per local-search pass.
+// the robot's heading; viewpoint -> viewpoint, for each viewpoint's tour_neighbours nearest, is the
+// path distance from a field bounded to those (PathDistanceField::compute_until) — or the octile
+// distance when the straight line between them is clear — reused for tour_distance_reuse
+// selections while both stay; the other pairs cost the way through the robot (an upper bound). Per selection that is at most one bounded field per new viewpoint,
+// and a solve of O(2^n · n²) for n <= tour_exact_max, else O(n²) per local-search pass.
 #include <fhdrl/core/grid_line.hpp>
 #include <fhdrl/scoring/information_gain.hpp>
 #include <fhdrl/scoring/tour.hpp>
@@ -106,7 +107,7 @@ class TourSelector final : public FrontierSelector {
     for (std::size_t a = 0; a < n; ++a) {
       const Cell from = *frontiers[stops[a]].goal_cell;
       std::vector<Cell> missing;
-      for (std::size_t b = a + 1; b < n; ++b) {
+      for (const std::size_t b : nearest_stops(frontiers, stops, a)) {
         const Cell to = *frontiers[stops[b]].goal_cell;
         if (fresh(g, from, to)) continue;
         if (in_line_of_sight(ctx.costmap, from, to)) {
@@ -119,13 +120,34 @@ class TourSelector final : public FrontierSelector {
         field_.compute_until(ctx.costmap, g.center(from), missing);
         for (const Cell& to : missing) pairs_[key(g, from, to)] = {field_.at(to), selections_};
       }
+    }
+    // A pair neither stop counts among its nearest costs the way through the robot: an upper bound
+    // that keeps the tour off long jumps it has not measured.
+    for (std::size_t a = 0; a < n; ++a)
       for (std::size_t b = a + 1; b < n; ++b) {
-        const double d = pairs_[key(g, from, *frontiers[stops[b]].goal_cell)].metres;
+        const auto it = pairs_.find(key(g, *frontiers[stops[a]].goal_cell, *frontiers[stops[b]].goal_cell));
+        const double via_robot = path_distance_of(frontiers[stops[a]], ctx) + path_distance_of(frontiers[stops[b]], ctx);
+        const double d = it != pairs_.end() ? it->second.metres : via_robot;
         cost[a + 1][b + 1] = cost[b + 1][a + 1] = std::isfinite(d) ? d : 1e6;  // a far detour, not a wall
       }
-    }
     forget_stale();
     return cost;
+  }
+
+  // The tour_neighbours stops nearest stop a as the crow flies: the pairs worth an exact distance
+  // (a good tour's edges join near neighbours; the classic candidate lists of TSP heuristics).
+  std::vector<std::size_t> nearest_stops(const std::vector<Frontier>& frontiers, const std::vector<std::size_t>& stops,
+                                         std::size_t a) const {
+    std::vector<std::size_t> others;
+    for (std::size_t b = 0; b < stops.size(); ++b)
+      if (b != a) others.push_back(b);
+    const Vec2 p = *frontiers[stops[a]].goal;
+    const std::size_t k = std::min<std::size_t>(others.size(), static_cast<std::size_t>(c_.tour_neighbours));
+    std::partial_sort(others.begin(), others.begin() + static_cast<long>(k), others.end(), [&](std::size_t x, std::size_t y) {
+      return (*frontiers[stops[x]].goal - p).squaredNorm() < (*frontiers[stops[y]].goal - p).squaredNorm();
+    });
+    others.resize(k);
+    return others;
   }
 
   // Every cell the straight line between the two cell centres touches is traversable: the path

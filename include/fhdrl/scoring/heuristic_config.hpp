@@ -35,7 +35,13 @@ struct HeuristicConfig {
   double tour_turn_cost_m_per_rad = 0.14;
   int tour_exact_max = 12;        ///< viewpoints up to which the tour is solved exactly (Held–Karp, <= 16)
   int tour_max_viewpoints = 24;   ///< the nearest this many viewpoints (by path) make up the tour
-  int tour_distance_reuse = 5;    ///< selections a viewpoint-to-viewpoint distance is reused for
+  /// selections a viewpoint-to-viewpoint distance is reused for while both goal cells stay (a goal
+  /// cell moves when its frontier changes; 1, 5 and 50 gave the same tours on scenarios II-III,
+  /// tb_stage_maze and aws_small_house, seeds 1-3, and 50 the least work)
+  int tour_distance_reuse = 50;
+  /// tour: each viewpoint's exact path distances go to its this many nearest viewpoints; the other
+  /// pairs cost the way through the robot (an upper bound).
+  int tour_neighbours = 8;
 
   /// Throws ParameterError naming the field and the bad value.
   void validate() const;
