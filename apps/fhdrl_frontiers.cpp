@@ -40,7 +40,7 @@ explore-lite (ROS explore_lite's cost), fh-path (h with path distance), gain and
 viewpoint's gain in m² and, for tour, its place in the tour order; --png draws the tour).
 
 Example:
-  fhdrl_frontiers --map data/maps/scenario1.yaml --pose 1.0,1.0,0 --png out/frontiers.png)";
+  fhdrl_frontiers --map data/maps/scenario1.yaml --pose 6.0,5.0,0 --png out/frontiers.png)";
 
 std::string fixed(double v, int digits) {
   if (!std::isfinite(v)) return v > 0 ? "inf" : (v < 0 ? "-inf" : "nan");
