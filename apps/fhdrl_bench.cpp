@@ -31,9 +31,10 @@ namespace {
 const char* const kDescription =
     "Runs exploration trials for every map x method x seed on worker threads and writes the paper-style\n"
     "comparison table (table.md, table.csv) and figures (figures/*.png).\n\n"
-    "Methods: fh (FH w/o DRL: selector fh + classical controller), fh-td3 (FH w/ DRL: selector fh + td3),\n"
-    "nf, cfe, gdae, fh-as-coded (each its selector + classical). --seeds N runs seeds 1..N; the start pose\n"
-    "of a seed comes from default_start_pose, so every method starts from the same pose on a map.\n\n"
+    "Methods: SELECTOR runs that selector with the classical controller, SELECTOR-td3 with the TD3\n"
+    "controller, for every selector: fh (FH w/o DRL) and fh-td3 (FH w/ DRL), fh-as-coded, nf, cfe, gdae,\n"
+    "explore-lite, fh-path, gain, tour and tour-td3, ... --seeds N runs seeds 1..N; the start pose of a\n"
+    "seed comes from default_start_pose, so every method starts from the same pose on a map.\n\n"
     "Output DIR/: trials.csv (one row per finished trial, appended at once, so an interrupted run loses\n"
     "nothing and a rerun skips what is done), trials/<map>/<method>/seed_<n>/{summary.json,timeline.csv,\n"
     "trajectory.csv}, table.md, table.csv, figures/. A trial that throws is a row with status failed.\n\n"
