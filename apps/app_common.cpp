@@ -3,6 +3,7 @@
 #include <fhdrl/core/error.hpp>
 #include <fhdrl/core/text.hpp>
 
+#include <cerrno>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -70,6 +71,24 @@ int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) 
     std::cerr << name << ": internal error: " << e.what() << "\n";
     return kExitInternalError;
   }
+}
+
+CLI::Option* add_seed_option(CLI::App& app, const std::string& name, std::uint64_t& seed, const std::string& help) {
+  const std::string flag = name;
+  return app
+      .add_option_function<std::string>(
+          name,
+          [&seed, flag](const std::string& text) {
+            const bool digits = !text.empty() && text.size() <= 20 &&
+                                text.find_first_not_of("0123456789") == std::string::npos;
+            errno = 0;
+            const unsigned long long value = digits ? std::strtoull(text.c_str(), nullptr, 10) : 0;
+            if (!digits || errno == ERANGE)
+              throw CLI::ValidationError(flag, "must be a whole number from 0 to 18446744073709551615, got '" + text + "'");
+            seed = value;
+          },
+          help + " [default " + std::to_string(seed) + "]")
+      ->type_name("UINT");
 }
 
 std::string shipped_weights() {

@@ -3,6 +3,7 @@
 // way of reporting errors, and where the shipped maps, weights and configs are found.
 #include <CLI/CLI.hpp>
 
+#include <cstdint>
 #include <functional>
 #include <string>
 
@@ -25,6 +26,11 @@ std::string exit_codes_help();
 /// kExitBadInput; any other exception prints "NAME: internal error: ..." and returns
 /// kExitInternalError. NAME is app.get_name().
 int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
+
+/// Adds `--NAME` reading a seed: decimal digits only, 0 to 2^64 − 1. A sign, a fraction, an empty
+/// value or one past 2^64 − 1 is a command-line error naming the option (CLI11 alone would wrap
+/// -1 round to 2^64 − 1, clamp 2^64 and read "" as 0).
+CLI::Option* add_seed_option(CLI::App& app, const std::string& name, std::uint64_t& seed, const std::string& help);
 
 /// The shipped TD3 actor (weights/td3_actor.safetensors), looked up in this order: the folder beside
 /// $FHDRL_DATA_DIR, the source tree the app was built from, the installed share/fhdrl/weights/.

@@ -100,7 +100,7 @@ void add_options(CLI::App& app, Options& o) {
   app.add_option("--controller", o.controller, "local controller: classical (regulated pure pursuit) or td3")
       ->capture_default_str();
   app.add_option("--weights", o.weights, "TD3 actor (safetensors) for --controller td3 [default: the shipped one]");
-  app.add_option("--seed", o.seed, "seed of every random draw (start pose, obstacles, noise)")->capture_default_str();
+  fhdrl::app::add_seed_option(app, "--seed", o.seed, "seed of every random draw (start pose, obstacles, noise)");
   app.add_option("--start", o.start_text, "start pose X,Y,YAW (metres, radians, map frame) [default: drawn from the seed]");
   app.add_option("--config", o.config_path, "YAML overriding defaults (see configs/default.yaml)");
   app.add_option("--time-limit", o.time_limit, "simulated seconds before giving up [default 10800]");

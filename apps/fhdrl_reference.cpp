@@ -55,7 +55,7 @@ struct Options {
 void add_options(CLI::App& app, Options& o) {
   app.add_option("--map", o.map_path, "ROS map_server YAML of the ground-truth world")->required();
   app.add_option("--start", o.start_text, "start pose X,Y,YAW (metres, radians, map frame) [default: drawn from the seed]");
-  app.add_option("--seed", o.seed, "seed of the start pose draw (as the trials draw it)")->capture_default_str();
+  fhdrl::app::add_seed_option(app, "--seed", o.seed, "seed of the start pose draw (as the trials draw it)");
   app.add_option("--config", o.config_path, "YAML overriding defaults (see configs/default.yaml): inflation, lidar, robot");
   app.add_option("--spacing", o.spacing, "viewpoint lattice spacing, metres [default 0.35]");
   app.add_option("--coverage", o.coverage, "fraction of the explorable cells to see, (0, 1] [default 0.99]");

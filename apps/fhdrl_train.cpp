@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
   bool no_shield = false;
   app.add_option("--config", config_path, "training YAML (configs/td3.yaml)")->check(CLI::ExistingFile);
   app.add_option("--steps", overrides.total_steps, "environment steps (overrides training.total_steps)");
-  auto* seed_opt = app.add_option("--seed", seed, "seed of the run, or of the evaluation episodes");
+  auto* seed_opt = fhdrl::app::add_seed_option(app, "--seed", seed, "seed of the run, or of the evaluation episodes");
   app.add_option("--out", out_path, "where the trained actor goes (weights/NAME.safetensors)");
   app.add_option("--resume", resume_dir, "checkpoint dir to continue training from");
   auto* eval_opt =

@@ -45,7 +45,7 @@ std::vector<TrialJob> plan_trials(const std::vector<std::string>& map_paths, con
     const std::string stem = std::filesystem::path(path).stem().string();
     const auto [it, fresh] = stems.emplace(stem, path);
     if (!fresh) {
-      if (it->second == path) continue;
+      if (it->second == path) throw ParameterError("--maps", "lists '" + path + "' twice");
       throw ParameterError("--maps", "'" + path + "' and '" + it->second + "' share the key '" + stem + "'");
     }
     for (const BenchmarkMethod& m : methods)

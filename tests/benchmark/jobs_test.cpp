@@ -39,6 +39,13 @@ TEST(Shards, AreDisjointAndCoverEveryTrial) {
   EXPECT_THROW(parse_shard("5/4"), ParameterError);
   EXPECT_THROW(parse_shard("2-4"), ParameterError);
   EXPECT_THROW(plan_trials({"x/a.yaml", "y/a.yaml"}, methods, 1), ParameterError);
+  // The same map twice is a mistake in the command line, not a request to run it once.
+  try {
+    plan_trials({"x/a.yaml", "x/a.yaml"}, methods, 1);
+    FAIL() << "a map listed twice must be refused";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("twice"), std::string::npos) << e.what();
+  }
   EXPECT_THROW(benchmark_method("fastest"), ParameterError);
   EXPECT_EQ(benchmark_method("fh-td3").controller, ControllerKind::Td3);
   EXPECT_EQ(benchmark_method("fh-td3").selector, "fh");
