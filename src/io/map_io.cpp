@@ -8,6 +8,8 @@
 
 #include <cctype>
 #include <cmath>
+#include <utility>
+#include <optional>
 #include <cstdint>
 #include <filesystem>
 #include <sstream>
@@ -86,6 +88,9 @@ class PgmReader {
     img.maxval = header_int("maxval");
     if (img.width <= 0 || img.height <= 0) fail("image size must be positive, got " + size_text(img));
     if (img.maxval < 1 || img.maxval > 65535) fail("maxval must be in 1..65535, got " + std::to_string(img.maxval));
+    if (static_cast<double>(img.width) * img.height > static_cast<double>(kMaxMapCells))
+      fail("image of " + size_text(img) + " pixels is larger than the " + std::to_string(kMaxMapCells) +
+           " cells a map may have");
     const std::size_t count = static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height);
     if (ascii) {
       // Every ASCII sample takes at least two bytes: refuse sizes the file cannot hold before allocating.
@@ -204,12 +209,45 @@ Image decode_with_opencv(const std::string& bytes, const std::string& path) {
   return img;
 }
 
+// The size a PNG declares in its IHDR chunk (bytes 16..23, big-endian), read before decoding so
+// that a small file claiming a huge image is refused without allocating it.
+std::optional<std::pair<std::uint32_t, std::uint32_t>> png_size(const std::string& bytes) {
+  static const char kSignature[] = "\x89PNG\r\n\x1a\n";
+  if (bytes.size() < 24 || bytes.compare(0, 8, kSignature, 8) != 0) return std::nullopt;
+  auto be32 = [&](std::size_t at) {
+    std::uint32_t v = 0;
+    for (int k = 0; k < 4; ++k) v = v << 8 | static_cast<unsigned char>(bytes[at + k]);
+    return v;
+  };
+  return std::make_pair(be32(16), be32(20));
+}
+
+void require_cell_count(std::uint64_t width, std::uint64_t height, const std::string& path) {
+  if (width * height > kMaxMapCells)  // both below 2^32: the product cannot overflow
+    throw FormatError(path, "image of " + std::to_string(width) + "x" + std::to_string(height) +
+                                " pixels is larger than the " + std::to_string(kMaxMapCells) + " cells a map may have");
+}
+
 Image read_image(const std::string& path) {
+  // /dev/zero, a FIFO or a directory would be read for ever or not at all.
+  if (!std::filesystem::is_regular_file(path)) {
+    if (std::filesystem::exists(path)) throw FileError(path, "the map image is not a regular file");
+    throw FileError(path, "no such map image file");
+  }
   const std::string bytes = read_file(path);
-  if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == '2' || bytes[1] == '5'))
-      return PgmReader(bytes, path).read();
+  if (bytes.size() >= 2 && bytes[0] == 'P' && (bytes[1] == '2' || bytes[1] == '5')) {
+    Image img = PgmReader(bytes, path).read();
+    return img;
+  }
+  // Other netpbm kinds (P1/P4 bitmaps, P3/P6 colour) are not map images: a P4 header over P5 data
+  // would decode as noise.
+  if (bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] >= '1' && bytes[1] <= '7')
+    throw FormatError(path, "netpbm format P" + std::string(1, bytes[1]) + " is not a map image (PGM P2 or P5 only)");
   if (bytes.empty()) throw FormatError(path, "empty image file");
-  return decode_with_opencv(bytes, path);
+  if (const auto size = png_size(bytes)) require_cell_count(size->first, size->second, path);
+  Image img = decode_with_opencv(bytes, path);
+  require_cell_count(static_cast<std::uint64_t>(img.width), static_cast<std::uint64_t>(img.height), path);
+  return img;
 }
 
 std::int8_t classify_pixel(const Image& img, std::size_t pixel, const MapMetadata& m) {
@@ -324,8 +362,10 @@ MapMetadata load_map_metadata(const std::string& yaml_path) {
   m.image = image.Scalar();
 
   m.resolution = number_field(required_field(doc, yaml_path, "resolution"), yaml_path, "resolution");
-  if (!(m.resolution > 0.0) || !std::isfinite(m.resolution))
-      bad_value(yaml_path, "resolution", "a positive number of metres per pixel", m.resolution);
+  if (!(m.resolution >= kMinMapResolution && m.resolution <= kMaxMapResolution))
+      bad_value(yaml_path, "resolution",
+                "metres per pixel in [" + shortest(kMinMapResolution) + ", " + shortest(kMaxMapResolution) + "]",
+                m.resolution);
 
   const YAML::Node origin = required_field(doc, yaml_path, "origin");
   if (!origin.IsSequence() || origin.size() != 3)
@@ -335,6 +375,13 @@ MapMetadata load_map_metadata(const std::string& yaml_path) {
   const double ox = number_field(origin[0], yaml_path, "origin[0]");
   const double oy = number_field(origin[1], yaml_path, "origin[1]");
   m.origin_yaw = number_field(origin[2], yaml_path, "origin[2]");
+  const char* names[] = {"origin[0]", "origin[1]"};
+  for (int k = 0; k < 2; ++k) {
+    const double v = k == 0 ? ox : oy;
+    if (!(std::abs(v) <= kMaxMapOriginMetres))
+      bad_value(yaml_path, names[k], "finite metres within ±" + shortest(kMaxMapOriginMetres), v);
+  }
+  if (!std::isfinite(m.origin_yaw)) bad_value(yaml_path, "origin[2]", "a finite yaw in radians", m.origin_yaw);
   m.origin = Vec2(ox, oy);
 
   m.occupied_thresh = number_field(required_field(doc, yaml_path, "occupied_thresh"), yaml_path, "occupied_thresh");

@@ -249,6 +249,55 @@ TEST(MapIoErrors, FieldChecks) {
   }
 }
 
+TEST(MapIoErrors, PhysicalRangesOfResolutionAndOrigin) {
+  // Each of these used to load and then hang, overflow or "complete" a run at 0 %.
+  TempDir dir;
+  const std::string tail = "occupied_thresh: 0.65\nfree_thresh: 0.2\n";
+  const std::vector<std::pair<std::string, std::vector<std::string>>> cases = {
+      {"image: a.pgm\nresolution: 1e-9\norigin: [0, 0, 0]\n" + tail, {"resolution", "1e-09"}},
+      {"image: a.pgm\nresolution: 1e-300\norigin: [0, 0, 0]\n" + tail, {"resolution"}},
+      {"image: a.pgm\nresolution: 1e9\norigin: [0, 0, 0]\n" + tail, {"resolution", "1e+09"}},
+      {"image: a.pgm\nresolution: .nan\norigin: [0, 0, 0]\n" + tail, {"resolution"}},
+      {"image: a.pgm\nresolution: 0.05\norigin: [0, 0, .nan]\n" + tail, {"origin[2]"}},
+      {"image: a.pgm\nresolution: 0.05\norigin: [.nan, 0, 0]\n" + tail, {"origin[0]"}},
+      {"image: a.pgm\nresolution: 0.05\norigin: [0, 1e300, 0]\n" + tail, {"origin[1]"}},
+  };
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const std::string path = dir.file("range" + std::to_string(i) + ".yaml");
+    write_bytes(path, cases[i].first);
+    std::vector<std::string> needles = cases[i].second;
+    needles.push_back("range" + std::to_string(i) + ".yaml");
+    SCOPED_TRACE(cases[i].first);
+    expect_error<FormatError>([&] { load_map_metadata(path); }, needles);
+  }
+}
+
+TEST(MapIoErrors, ImagesThatWouldExhaustMemoryOrAreNotMapImages) {
+  TempDir dir;
+  // A PGM header claiming 30000 x 30000 pixels over a few bytes: refused from the header.
+  write_bytes(dir.file("huge.pgm"), "P5\n30000 30000\n255\n" + std::string(16, '\0'));
+  write_bytes(dir.file("huge.yaml"), standard_yaml("huge.pgm"));
+  expect_error<FormatError>([&] { load_map(dir.file("huge.yaml")); }, {"huge.pgm", "30000x30000"});
+  // A PNG whose IHDR claims 30000 x 30000: refused before decoding.
+  std::string png("\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR", 16);
+  for (const std::uint32_t v : {30000u, 30000u})
+    for (int k = 3; k >= 0; --k) png += static_cast<char>(v >> (8 * k) & 0xff);
+  png += std::string("\x08\x00\x00\x00\x00", 5) + std::string(64, '\0');
+  write_bytes(dir.file("huge.png"), png);
+  write_bytes(dir.file("huge_png.yaml"), standard_yaml("huge.png"));
+  expect_error<FormatError>([&] { load_map(dir.file("huge_png.yaml")); }, {"huge.png", "30000"});
+  // Not a regular file: /dev/zero would be read for ever; a directory is no image.
+  write_bytes(dir.file("zero.yaml"), standard_yaml("/dev/zero"));
+  expect_error<FileError>([&] { load_map(dir.file("zero.yaml")); }, {"/dev/zero", "not a regular file"}, false);
+  fs::create_directories(dir.file("folder.pgm"));
+  write_bytes(dir.file("folder.yaml"), standard_yaml("folder.pgm"));
+  expect_error<FileError>([&] { load_map(dir.file("folder.yaml")); }, {"folder.pgm", "not a regular file"}, false);
+  // A P4 (bitmap) header over P5 bytes used to decode as noise.
+  write_bytes(dir.file("p4.pgm"), "P4\n4 2\n" + std::string(8, '\x7f'));
+  write_bytes(dir.file("p4.yaml"), standard_yaml("p4.pgm"));
+  expect_error<FormatError>([&] { load_map(dir.file("p4.yaml")); }, {"p4.pgm", "P4"});
+}
+
 TEST(MapIoErrors, CorruptPgmBodies) {
   TempDir dir;
   const std::vector<std::string> bodies = {

@@ -16,11 +16,20 @@
 /// grid itself is axis-aligned (every map in use has yaw 0).
 #include <fhdrl/core/occupancy_grid.hpp>
 
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <string_view>
 
 namespace fhdrl {
+
+/// Physical bounds a loaded map must keep (a bad file is refused naming the field, not left to
+/// overflow or exhaust memory): metres per pixel, origin coordinates, and cells (image pixels;
+/// 10^8 is a 10 km square at 1 m or a 500 m square at 5 cm).
+inline constexpr double kMinMapResolution = 1e-4;
+inline constexpr double kMaxMapResolution = 10.0;
+inline constexpr double kMaxMapOriginMetres = 1e6;
+inline constexpr std::size_t kMaxMapCells = 100'000'000;
 
 enum class MapMode { Trinary, Scale, Raw };
 
