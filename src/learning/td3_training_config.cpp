@@ -266,10 +266,11 @@ namespace fhdrl {
 Td3TrainingConfig td3_training_config(const std::string& yaml_path, const Td3TrainingOverrides& overrides) {
   Td3TrainingConfig config;
   if (!yaml_path.empty()) config = load_td3_training_config(yaml_path);
-  if (overrides.total_steps > 0) config.total_steps = overrides.total_steps;
-  if (overrides.dynamic_obstacles >= 0) config.env.sim.obstacles.count = overrides.dynamic_obstacles;
-  if (overrides.lidar_noise >= 0.0) config.env.sim.lidar.noise_stddev = overrides.lidar_noise;
-  if (overrides.lidar_dropout >= 0.0) config.env.sim.lidar.dropout = overrides.lidar_dropout;
+  if (overrides.total_steps) config.total_steps = *overrides.total_steps;
+  if (overrides.dynamic_obstacles) config.env.sim.obstacles.count = *overrides.dynamic_obstacles;
+  if (overrides.lidar_noise) config.env.sim.lidar.noise_stddev = *overrides.lidar_noise;
+  if (overrides.lidar_dropout) config.env.sim.lidar.dropout = *overrides.lidar_dropout;
+  config.validate();
   return config;
 }
 

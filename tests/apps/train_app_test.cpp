@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 
 namespace fhdrl {
 namespace {
@@ -80,6 +81,22 @@ TEST(TrainApp, CorruptWeightsAndBadOptionsFailNamingTheProblem) {
           (fs::path(::testing::TempDir()) / "resumed.safetensors").string());
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.output.find("no_such_checkpoint"), std::string::npos) << r.output;
+}
+
+TEST(TrainApp, OverridesAreValidatedWithTheConfig) {
+  // --steps 0 and -1 used to start a 300 000-step run; NaN noise was accepted; --eval skipped validation.
+  const std::pair<std::string, std::string> cases[] = {
+      {"--steps 0 --out /tmp/fhdrl_train_bad/a.safetensors", "training.total_steps"},
+      {"--steps -1 --out /tmp/fhdrl_train_bad/a.safetensors", "training.total_steps"},
+      {"--lidar-noise nan --out /tmp/fhdrl_train_bad/a.safetensors", "lidar.noise_stddev"},
+      {"--eval --episodes 2 --lidar-noise nan", "lidar.noise_stddev"},
+  };
+  for (const auto& [args, field] : cases) {
+    const test::AppRun r = run(args);
+    EXPECT_EQ(r.status, 1) << args << ": " << r.output;
+    EXPECT_NE(r.output.find(field), std::string::npos) << args << ": " << r.output;
+  }
+  EXPECT_FALSE(std::filesystem::exists("/tmp/fhdrl_train_bad/a.safetensors"));
 }
 
 TEST(TrainApp, HelpEndsWithTheExitCodes) {

@@ -6,6 +6,7 @@
 #include <fhdrl/learning/td3.hpp>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -69,14 +70,17 @@ namespace fhdrl {
 
 /// Command-line overrides of a training config (fhdrl_train); a negative or zero value keeps the
 /// config's own.
+/// Command-line values that replace a config field when given (and are validated with it).
 struct Td3TrainingOverrides {
-  std::int64_t total_steps = 0;   ///< > 0: training.total_steps
-  int dynamic_obstacles = -1;     ///< >= 0: obstacles.count
-  double lidar_noise = -1.0;      ///< >= 0: lidar.noise_stddev, metres
-  double lidar_dropout = -1.0;    ///< >= 0: lidar.dropout, probability
+  std::optional<std::int64_t> total_steps;   ///< training.total_steps
+  std::optional<int> dynamic_obstacles;      ///< obstacles.count
+  std::optional<double> lidar_noise;         ///< lidar.noise_stddev, metres
+  std::optional<double> lidar_dropout;       ///< lidar.dropout, probability
 };
 
-/// The config of `yaml_path` (the compiled defaults when empty) with `overrides` applied.
+/// The config of `yaml_path` (the compiled defaults when empty) with `overrides` applied, then
+/// validated: ParameterError naming the field for a bad override (--steps 0, --lidar-noise nan),
+/// FormatError naming the file for a bad file.
 Td3TrainingConfig td3_training_config(const std::string& yaml_path, const Td3TrainingOverrides& overrides);
 
 }  // namespace fhdrl
