@@ -43,6 +43,8 @@ void RppConfig::validate() const {
   require_positive(approach_velocity_scaling_dist, "approach_velocity_scaling_dist");
   require_non_negative(min_approach_linear_velocity, "min_approach_linear_velocity");
   require_positive(goal_tolerance, "goal_tolerance");
+  // A goal counted reached from metres away ends runs "completed" with the map unexplored.
+  require(goal_tolerance <= kMaxGoalTolerance, "controller.goal_tolerance", "<= 2 metres", goal_tolerance);
   require_positive(max_allowed_time_to_collision, "max_allowed_time_to_collision");
   require_non_negative(scan_stop_distance, "scan_stop_distance");
   collision.validate();

@@ -1,3 +1,4 @@
+#include <fhdrl/control/regulated_pure_pursuit.hpp>
 #include <fhdrl/control/td3_controller.hpp>
 #include <fhdrl/core/error.hpp>
 #include <fhdrl/nn/mlp_io.hpp>
@@ -13,8 +14,8 @@ void Td3ControllerConfig::validate() const {
   require(std::isfinite(lookahead) && lookahead > 0.0, "td3_controller.lookahead", "> 0 metres", lookahead);
   require(std::isfinite(min_lookahead) && min_lookahead > 0.0 && min_lookahead <= lookahead,
           "td3_controller.min_lookahead", "in (0, lookahead] metres", min_lookahead);
-  require(std::isfinite(goal_tolerance) && goal_tolerance > 0.0, "td3_controller.goal_tolerance", "> 0 metres",
-          goal_tolerance);
+  require(std::isfinite(goal_tolerance) && goal_tolerance > 0.0 && goal_tolerance <= kMaxGoalTolerance,
+          "td3_controller.goal_tolerance", "in (0, 2] metres", goal_tolerance);
   require(std::isfinite(action_period) && action_period > 0.0, "td3_controller.action_period", "> 0 seconds",
           action_period);
   require(std::isfinite(rotate_to_heading_angle) && rotate_to_heading_angle >= 0.0,

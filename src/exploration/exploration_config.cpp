@@ -14,7 +14,8 @@ namespace fhdrl {
 void LoopConfig::validate() const {
   auto positive = [](double v, const char* field) { require(std::isfinite(v) && v > 0.0, field, "> 0", v); };
   auto non_negative = [](double v, const char* field) { require(std::isfinite(v) && v >= 0.0, field, ">= 0", v); };
-  positive(control_hz, "loop.control_hz");
+  require(std::isfinite(control_hz) && control_hz >= 1.0 && control_hz <= 1000.0, "loop.control_hz", "in [1, 1000] Hz",
+          control_hz);
   positive(map_update_period_s, "loop.map_update_period_s");
   positive(reselect_period_s, "loop.reselect_period_s");
   non_negative(hysteresis, "loop.hysteresis");

@@ -4,6 +4,7 @@
 #include <fhdrl/core/text.hpp>
 
 #include <cmath>
+#include <filesystem>
 
 namespace fhdrl::yaml_sections {
 
@@ -31,6 +32,8 @@ std::vector<std::pair<std::string, std::string>> FieldTable::values() const {
 }
 
 YAML::Node load_file(const std::string& path, const std::string& what) {
+  if (std::filesystem::exists(path) && !std::filesystem::is_regular_file(path))
+    throw FileError(path, "the " + what + " is not a regular file");
   try {
     return YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {
@@ -42,6 +45,13 @@ YAML::Node load_file(const std::string& path, const std::string& what) {
 
 namespace {
 
+// Keys are plain names; a complex key ("? [a, b]") or a null one is a format error, not a crash.
+std::string key_name(const YAML::Node& key, const std::string& path) {
+  if (!key.IsScalar())
+    throw FormatError(path, "line " + std::to_string(key.Mark().line + 1) + ": keys must be plain names");
+  return key.Scalar();
+}
+
 // One section's keys; a key whose value is a mapping is the nested section `name.key`.
 void apply_section(const std::string& name, const YAML::Node& node, const std::map<std::string, Section>& sections,
                    const std::string& path) {
@@ -49,7 +59,7 @@ void apply_section(const std::string& name, const YAML::Node& node, const std::m
   if (table == sections.end()) throw FormatError(path, "unknown section '" + name + "'");
   if (!node.IsMap()) throw FormatError(path, "section '" + name + "' must be a mapping");
   for (const auto& entry : node) {
-    const auto key = entry.first.as<std::string>();
+    const auto key = key_name(entry.first, path);
     const auto setter = table->second.find(key);
     if (setter == table->second.end()) {
       if (sections.count(name + "." + key)) {
@@ -73,7 +83,7 @@ void apply_section(const std::string& name, const YAML::Node& node, const std::m
 void apply(const YAML::Node& root, const std::map<std::string, Section>& sections, const std::string& path) {
   if (!root.IsMap()) throw FormatError(path, "expected a mapping of sections at the top level");
   for (const auto& section : root) {
-    const auto name = section.first.as<std::string>();
+    const auto name = key_name(section.first, path);
     if (name.find('.') != std::string::npos || !sections.count(name))
       throw FormatError(path, "unknown section '" + name + "'");
     apply_section(name, section.second, sections, path);

@@ -35,8 +35,10 @@ void OdometryNoiseConfig::validate() const {
 
 void SimConfig::validate() const {
   require(positive(physics_hz) && physics_hz <= 10000.0, "physics_hz", "in (0, 10000] Hz", physics_hz);
-  require(velocity_iterations >= 1, "velocity_iterations", ">= 1", velocity_iterations);
-  require(position_iterations >= 1, "position_iterations", ">= 1", position_iterations);
+  require(velocity_iterations >= 1 && velocity_iterations <= 100, "sim.velocity_iterations", "in [1, 100]",
+          velocity_iterations);
+  require(position_iterations >= 1 && position_iterations <= 100, "sim.position_iterations", "in [1, 100]",
+          position_iterations);
   robot.validate();
   lidar.validate();
   require(lidar.rate_hz <= physics_hz, "lidar.rate_hz", "<= physics_hz", lidar.rate_hz);

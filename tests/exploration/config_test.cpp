@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <utility>
 
 namespace fhdrl {
 namespace {
@@ -118,6 +119,38 @@ TEST(ExplorationConfig, TheRobotFillsWhatItImpliesAndPartsMustAgree) {
   ExplorationConfig thin;
   thin.sim.robot.footprint_radius = 0.15;  // smaller than the 0.281 x 0.306 box
   EXPECT_THROW(thin.sim.robot.validate(), ParameterError);
+}
+
+TEST(ExplorationConfig, HostileValuesAreRefusedNamingFileAndField) {
+  // Each of these used to hang (iterations, control rate), overflow (robot size), "complete" a run
+  // at 22 % (goal tolerance) or end in an unexpected error without the file's name.
+  const std::pair<std::string, std::string> cases[] = {
+      {"sim:\n  velocity_iterations: 1000000000\n", "sim.velocity_iterations"},
+      {"loop:\n  control_hz: 1e-9\n", "loop.control_hz"},
+      {"controller:\n  goal_tolerance: 1e308\n", "controller.goal_tolerance"},
+      {"robot:\n  width: 1e308\n", "robot.width"},
+      {"? [a, b]\n: 1\n", "keys must be plain names"},
+      {"heuristic:\n  ? [alpha]\n  : 1\n", "keys must be plain names"},
+  };
+  int k = 0;
+  for (const auto& [yaml, field] : cases) {
+    const std::string path = write_temp("hostile" + std::to_string(k++) + ".yaml", yaml);
+    try {
+      load_exploration_config(path);
+      ADD_FAILURE() << yaml << " was accepted";
+    } catch (const FormatError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+  }
+  const auto dir = std::filesystem::temp_directory_path() / "fhdrl_config_test_a_folder.yaml";
+  std::filesystem::create_directories(dir);
+  try {
+    load_exploration_config(dir.string());
+    ADD_FAILURE() << "a folder was read as a config";
+  } catch (const FileError& e) {
+    EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+  }
 }
 
 TEST(ExplorationConfig, Td3ControllerSection) {

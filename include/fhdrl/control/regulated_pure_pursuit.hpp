@@ -9,6 +9,9 @@
 
 namespace fhdrl {
 
+/// The largest goal tolerance a controller accepts, metres: beyond it "reached" stops meaning it.
+inline constexpr double kMaxGoalTolerance = 2.0;
+
 struct RppConfig {
   double max_linear_vel = 0.26;        ///< m/s (waffle_pi)
   double max_angular_vel = 1.82;       ///< rad/s (waffle_pi)
