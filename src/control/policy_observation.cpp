@@ -76,6 +76,15 @@ PolicyObservationConfig observation_config_from_metadata(const std::map<std::str
   if (sectors != std::floor(sectors) || sectors < 1 || sectors > 360)
     throw FormatError(path, "weights metadata 'fhdrl.obs.sectors' must be an integer in [1, 360]");
   c.sectors = static_cast<int>(sectors);
+  // The beam count the actor was trained with: pooling adapts to another lidar, but a count that
+  // cannot fill every sector (0, say) is no lidar the file could have been trained on.
+  if (metadata.count(kObsBeamsKey)) {
+    const double beams = numeric(kObsBeamsKey);
+    if (beams != std::floor(beams) || beams < sectors || beams > 100000)
+      throw FormatError(path, "weights metadata 'fhdrl.obs.beams' is '" + text(kObsBeamsKey) +
+                                  "': must be a whole number from fhdrl.obs.sectors (" + text(kObsSectorsKey) +
+                                  ") to 100000");
+  }
   c.range_max = numeric(kObsRangeMaxKey);
   c.goal_distance_max = numeric(kObsGoalDistanceMaxKey);
   c.max_v = numeric(kActionMaxVKey);

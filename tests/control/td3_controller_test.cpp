@@ -211,6 +211,20 @@ TEST(PolicyObservation, ConfigIsReadBackFromTheMetadata) {
   bad = meta;
   bad[kObsClosingRateKey] = "yes";
   EXPECT_THROW(observation_config_from_metadata(bad, "w.safetensors"), FormatError);
+  // A beam count that cannot fill the 36 sectors (0 was accepted) or is no whole number.
+  for (const char* beams : {"0", "35", "360.5", "-360", "1e9"}) {
+    bad = meta;
+    bad[kObsBeamsKey] = beams;
+    try {
+      observation_config_from_metadata(bad, "w.safetensors");
+      ADD_FAILURE() << "beams " << beams << " accepted";
+    } catch (const FormatError& e) {
+      EXPECT_NE(std::string(e.what()).find("fhdrl.obs.beams"), std::string::npos) << e.what();
+    }
+  }
+  bad = meta;
+  bad[kObsBeamsKey] = "36";
+  EXPECT_NO_THROW(observation_config_from_metadata(bad, "w.safetensors"));
   bad = meta;
   bad.erase(kObsClosingScaleKey);
   EXPECT_THROW(observation_config_from_metadata(bad, "w.safetensors"), FormatError);
