@@ -101,8 +101,13 @@ Td3TrainingConfig prepared(Td3TrainingConfig config) {
 
 const TrainingOutputs& checked(const TrainingOutputs& outputs) {
   require(!outputs.out_path.empty(), "--out", "a weights path", 0);
-  if (const auto parent = std::filesystem::path(outputs.out_path).parent_path(); !parent.empty())
-    std::filesystem::create_directories(parent);
+  if (const auto parent = std::filesystem::path(outputs.out_path).parent_path(); !parent.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(parent, ec);
+    if (ec || !std::filesystem::is_directory(parent))
+      throw FileError(outputs.out_path, "cannot create the folder " + parent.string() + " for the trained actor" +
+                                            (ec ? ": " + ec.message() : std::string()));
+  }
   return outputs;
 }
 

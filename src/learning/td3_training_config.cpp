@@ -8,8 +8,42 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <unistd.h>
 
 namespace fhdrl {
+
+namespace {
+
+// Floats of an MLP's weights and biases.
+double mlp_parameters(int inputs, const std::vector<int>& hidden, int outputs) {
+  double n = 0.0;
+  int width = inputs;
+  for (const int h : hidden) {
+    n += (static_cast<double>(width) + 1.0) * h;
+    width = h;
+  }
+  return n + (static_cast<double>(width) + 1.0) * outputs;
+}
+
+// Refuses, before anything is allocated, a replay buffer or networks this machine cannot hold
+// (they used to end in std::bad_alloc): each transition keeps s, s', a, r and done as floats; each
+// network its weights, gradients, two Adam moments and a target copy (five copies), the critics
+// twice over.
+void require_fits_in_memory(const Td3Config& t) {
+  const double replay = static_cast<double>(t.buffer_capacity) * (2.0 * t.obs_dim + t.act_dim + 2.0) * 4.0;
+  const double actor = mlp_parameters(t.obs_dim, t.actor_hidden, t.act_dim) * 5.0 * 4.0;
+  const double critics = 2.0 * mlp_parameters(t.obs_dim + t.act_dim, t.critic_hidden, 1) * 5.0 * 4.0;
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || page <= 0) return;  // unknown: let the allocation decide
+  const double available = 0.8 * static_cast<double>(pages) * static_cast<double>(page);
+  const double need = replay + actor + critics;
+  if (need <= available) return;
+  const char* field = replay >= actor + critics ? "td3.buffer_capacity" : "td3.actor_hidden / td3.critic_hidden";
+  throw ParameterError(field, "needs about " + format_fixed(need / 1e9, 1) + " GB, more than the " +
+                                  format_fixed(available / 1e9, 1) + " GB this machine can give (80 % of its memory)");
+}
+
+}  // namespace
 
 void Td3TrainingConfig::validate() const {
   NavEnvConfig e = env;
@@ -22,6 +56,7 @@ void Td3TrainingConfig::validate() const {
   t.obs_dim = env.observation.obs_dim();
   t.validate();
   require(td3.act_dim == 2, "td3.act_dim", "2 (v, omega)", td3.act_dim);
+  require_fits_in_memory(t);
   noise.validate();
   require(total_steps > 0, "training.total_steps", "> 0", static_cast<double>(total_steps));
   require(start_steps >= 0, "training.start_steps", ">= 0", static_cast<double>(start_steps));

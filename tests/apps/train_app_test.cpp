@@ -97,6 +97,15 @@ TEST(TrainApp, OverridesAreValidatedWithTheConfig) {
     EXPECT_NE(r.output.find(field), std::string::npos) << args << ": " << r.output;
   }
   EXPECT_FALSE(std::filesystem::exists("/tmp/fhdrl_train_bad/a.safetensors"));
+  // An --out under a file or an unwritable place is bad input naming the path, not an internal error.
+  const std::string file = ::testing::TempDir() + "/fhdrl_train_not_a_folder";
+  std::ofstream(file) << "x";
+  const test::AppRun under_file = run("--steps 10 --out " + file + "/a.safetensors");
+  EXPECT_EQ(under_file.status, 1) << under_file.output;
+  EXPECT_NE(under_file.output.find(file), std::string::npos) << under_file.output;
+  const test::AppRun under_proc = run("--steps 10 --out /proc/fhdrl_no/a.safetensors");
+  EXPECT_EQ(under_proc.status, 1) << under_proc.output;
+  EXPECT_NE(under_proc.output.find("/proc/fhdrl_no"), std::string::npos) << under_proc.output;
 }
 
 TEST(TrainApp, HelpEndsWithTheExitCodes) {

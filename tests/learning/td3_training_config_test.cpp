@@ -143,3 +143,31 @@ TEST(EvalResult, WilsonIntervalByHand) {
 
 }  // namespace
 }  // namespace fhdrl
+
+namespace fhdrl {
+namespace {
+
+TEST(Td3TrainingConfig, RefusesWhatTheMachineCannotHoldBeforeAllocating) {
+  // 1e11 transitions of 2 x 28 + 4 floats are 24 TB; a 2e9-wide layer is ~1 TB of network state.
+  Td3TrainingConfig huge_buffer;
+  huge_buffer.td3.buffer_capacity = 100'000'000'000ULL;
+  try {
+    huge_buffer.validate();
+    FAIL() << "a 24 TB replay buffer was accepted";
+  } catch (const ParameterError& e) {
+    EXPECT_EQ(e.field(), "td3.buffer_capacity");
+    EXPECT_NE(std::string(e.what()).find("GB"), std::string::npos) << e.what();
+  }
+  Td3TrainingConfig huge_net;
+  huge_net.td3.actor_hidden = {2'000'000'000};
+  try {
+    huge_net.validate();
+    FAIL() << "a 1 TB actor was accepted";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("actor_hidden"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(Td3TrainingConfig{}.validate());  // the shipped sizes fit anywhere
+}
+
+}  // namespace
+}  // namespace fhdrl
