@@ -8,6 +8,10 @@
 #include <fhdrl/io/atomic_file.hpp>
 #include <fhdrl/io/map_io.hpp>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -174,6 +178,32 @@ TrialRow run_trial_job(const TrialJob& job, const ExplorationConfig& base, const
   return row;
 }
 
+namespace {
+
+// An exclusive advisory lock on DIR/.lock for the run: two fhdrl_bench processes appending to the
+// same trials.csv would each run the missing trials and record them twice. Released when the
+// process ends, however it ends (the kernel drops flock locks with the descriptor).
+class RunLock {
+ public:
+  explicit RunLock(const std::string& dir) : path_(dir + "/.lock") {
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw FileError(path_, "cannot open the run's lock file");
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      throw FileError(dir, "another fhdrl_bench is writing this folder; wait for it or use another --out");
+    }
+  }
+  ~RunLock() { ::close(fd_); }
+  RunLock(const RunLock&) = delete;
+  RunLock& operator=(const RunLock&) = delete;
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
+}  // namespace
+
 std::vector<TrialRow> run_benchmark(const std::vector<TrialJob>& jobs, const ExplorationConfig& config,
                                     const BenchmarkOptions& options) {
   options.validate();
@@ -181,6 +211,7 @@ std::vector<TrialRow> run_benchmark(const std::vector<TrialJob>& jobs, const Exp
   std::error_code ec;
   fs::create_directories(options.out_dir, ec);
   if (ec) throw FileError(options.out_dir, "cannot create the directory: " + ec.message());
+  const RunLock lock(options.out_dir);  // before anything in the folder is read or written
   check_run_settings(options.out_dir, options.settings);
   const std::string csv_path = options.out_dir + "/trials.csv";
 

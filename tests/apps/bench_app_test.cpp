@@ -15,6 +15,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <string>
 #include <thread>
 #include <tuple>
@@ -126,6 +127,27 @@ TEST_F(BenchApp, KilledMidwayThenRerunHasEveryTrialOnce) {
   const std::string log = read_file((dir_ / "second.log").string());
   EXPECT_NE(log.find(std::to_string(after_kill) + " already done"), std::string::npos) << log;
   EXPECT_TRUE(fs::exists(out + "/table.md"));
+}
+
+TEST_F(BenchApp, ASecondRunIntoTheSameFolderIsRefusedWhileTheFirstRuns) {
+  // Two processes appending to one trials.csv used to record the same trials twice.
+  const std::string out = (dir_ / "locked").string();
+  const pid_t first = spawn(args(out), (dir_ / "first.log").string());
+  ASSERT_GT(first, 0);
+  // Wait until the first run holds the folder (its trials.csv or lock exists).
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (std::chrono::steady_clock::now() < deadline && !fs::exists(out + "/.lock"))
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const int second = wait_exit(spawn(args(out), (dir_ / "second.log").string()));
+  const bool first_still_running = ::waitpid(first, nullptr, WNOHANG) == 0;
+  wait_exit(first);
+  if (!first_still_running) GTEST_SKIP() << "the first run ended before the second started";
+  EXPECT_EQ(second, 1) << read_file((dir_ / "second.log").string());
+  EXPECT_NE(read_file((dir_ / "second.log").string()).find("another fhdrl_bench"), std::string::npos);
+  const auto rows = read_trials_csv(out + "/trials.csv");
+  std::set<std::tuple<std::string, std::string, std::uint64_t>> keys;
+  for (const auto& r : rows) keys.insert({r.map, r.method, r.seed});
+  EXPECT_EQ(keys.size(), rows.size()) << "a trial recorded twice";
 }
 
 TEST_F(BenchApp, ShardsMergeIntoTheWholeRun) {
