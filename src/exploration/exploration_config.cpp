@@ -2,6 +2,7 @@
 #include <fhdrl/core/text.hpp>
 #include <fhdrl/exploration/exploration_config.hpp>
 
+#include "io/sim_config_fields.hpp"
 #include "io/yaml_sections.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -120,55 +121,8 @@ namespace {
 using yaml_sections::FieldTable;
 
 // Every field under the YAML key of its own name; a nested struct is a nested section. Adding a
-// field means adding one line here, and the shipped-config test then asks for it in the YAMLs.
-void add_sim_fields(FieldTable& t, SimConfig& sim) {
-  t.add("sim", "physics_hz", sim.physics_hz);
-  t.add("sim", "velocity_iterations", sim.velocity_iterations);
-  t.add("sim", "position_iterations", sim.position_iterations);
-  t.add("sim", "treat_unknown_as_solid", sim.treat_unknown_as_solid);
-  RobotDescription& r = sim.robot;
-  t.add("robot", "length", r.length);
-  t.add("robot", "width", r.width);
-  t.add("robot", "disc_footprint", r.disc_footprint);
-  t.add("robot", "mass", r.mass);
-  t.add("robot", "footprint_radius", r.footprint_radius);
-  t.add("robot", "max_v", r.max_v);
-  t.add("robot", "max_omega", r.max_omega);
-  t.add("robot", "max_accel_v", r.max_accel_v);
-  t.add("robot", "max_accel_omega", r.max_accel_omega);
-  LidarConfig& l = sim.lidar;
-  t.add("lidar", "beams", l.beams);
-  t.add("lidar", "range_min", l.range_min);
-  t.add("lidar", "range_max", l.range_max);
-  t.add("lidar", "rate_hz", l.rate_hz);
-  t.add("lidar", "noise_stddev", l.noise_stddev);
-  t.add("lidar", "dropout", l.dropout);
-  t.add("lidar", "mount_x", l.mount_x);
-  t.add("lidar", "use_broadphase", l.use_broadphase);
-  t.add("odometry", "enabled", sim.odometry.enabled);
-  t.add("odometry", "translation_stddev", sim.odometry.translation_stddev);
-  t.add("odometry", "rotation_stddev", sim.odometry.rotation_stddev);
-}
-
-void add_obstacle_fields(FieldTable& t, DynamicObstaclesConfig& o) {
-  using Shape = DynamicObstaclesConfig::Shape;
-  using Motion = DynamicObstaclesConfig::Motion;
-  t.add("obstacles", "count", o.count);
-  t.add_custom("obstacles", "shape", [&o](const YAML::Node& n) {
-        const auto v = n.as<std::string>();
-        if (v != "box" && v != "cylinder") throw ParameterError("obstacles.shape", "must be box or cylinder, got " + v);
-        o.shape = v == "box" ? Shape::Box : Shape::Cylinder;
-      }, [&o] { return std::string(o.shape == Shape::Box ? "box" : "cylinder"); });
-  t.add("obstacles", "size", o.size);
-  t.add("obstacles", "speed", o.speed);
-  t.add_custom("obstacles", "motion", [&o](const YAML::Node& n) {
-        const auto v = n.as<std::string>();
-        if (v != "patrol" && v != "bounce") throw ParameterError("obstacles.motion", "must be patrol or bounce, got " + v);
-        o.motion = v == "patrol" ? Motion::Patrol : Motion::Bounce;
-      }, [&o] { return std::string(o.motion == Motion::Patrol ? "patrol" : "bounce"); });
-  t.add("obstacles", "min_start_distance", o.min_start_distance);
-}
-
+// field means adding one line here (or in io/sim_config_fields.hpp for the simulator's), and the
+// shipped-config test then asks for it in the YAMLs.
 void add_map_fields(FieldTable& t, ExplorationConfig& c) {
   t.add("mapping", "backend", c.mapper);
   t.add("mapping", "prob_hit", c.mapping.prob_hit);
@@ -280,9 +234,10 @@ void add_shield_fields(FieldTable& t, DynamicShieldConfig& d) {
 // The observation is not here: it is read from the weights file the controller loads.
 void add_td3_fields(FieldTable& t, Td3ControllerConfig& d) {
   const std::string s = "td3_controller";
-  t.add_custom(s, "goal_mode", [&d](const YAML::Node& n) {
-        d.goal_mode = parse_goal_mode(n.as<std::string>(), "td3_controller.goal_mode");
-      }, [&d] { return std::string(to_string(d.goal_mode)); });
+  t.add_enum(
+      s, "goal_mode", d.goal_mode,
+      [](const std::string& v) { return parse_goal_mode(v, "td3_controller.goal_mode"); },
+      [](Td3ControllerConfig::GoalMode v) { return to_string(v); });
   t.add(s, "lookahead", d.lookahead);
   t.add(s, "visible_carrot", d.visible_carrot);
   t.add(s, "min_lookahead", d.min_lookahead);
@@ -321,8 +276,9 @@ void add_loop_fields(FieldTable& t, LoopConfig& l) {
 
 FieldTable field_table(ExplorationConfig& c) {
   FieldTable t;
-  add_sim_fields(t, c.sim);
-  add_obstacle_fields(t, c.sim.obstacles);
+  yaml_sections::add_sim_fields(t, c.sim);
+  yaml_sections::add_odometry_fields(t, c.sim.odometry);
+  yaml_sections::add_obstacle_fields(t, c.sim.obstacles);
   add_map_fields(t, c);
   add_heuristic_fields(t, c);
   add_controller_fields(t, c.controller);

@@ -13,7 +13,10 @@ std::string scalar_text(double value) {
   if (std::isinf(value)) return value > 0 ? ".inf" : "-.inf";
   return format_general(value, 17);
 }
+std::string scalar_text(float value) { return format_general(value, 9); }
 std::string scalar_text(int value) { return std::to_string(value); }
+std::string scalar_text(long value) { return std::to_string(value); }
+std::string scalar_text(unsigned long value) { return std::to_string(value); }
 std::string scalar_text(bool value) { return value ? "true" : "false"; }
 std::string scalar_text(const std::string& value) { return value; }
 

@@ -21,12 +21,21 @@ Setter set(T& field) {
   return [&field](const YAML::Node& node) { field = node.as<T>(); };
 }
 
-/// `value` as a YAML scalar that reads back to the same value: "%.17g" for doubles (.inf, -.inf,
-/// .nan for the special values), true/false for bools.
+/// `value` as YAML that reads back to the same value: "%.17g" for doubles (.inf, -.inf, .nan for
+/// the special values), "%.9g" for floats, true/false for bools, a flow sequence for vectors.
 std::string scalar_text(double value);
+std::string scalar_text(float value);
 std::string scalar_text(int value);
+std::string scalar_text(long value);
+std::string scalar_text(unsigned long value);
 std::string scalar_text(bool value);
 std::string scalar_text(const std::string& value);
+template <typename T>
+std::string scalar_text(const std::vector<T>& values) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < values.size(); ++i) out += (i ? ", " : "") + scalar_text(values[i]);
+  return out + "]";
+}
 
 /// Every field of a config, each once, under its `section.key`: the table the loader applies and
 /// the list a test compares a shipped YAML against, so a field cannot have a key in one and not
@@ -38,7 +47,15 @@ class FieldTable {
   void add(const std::string& section, const std::string& key, T& field) {
     add_custom(section, key, set(field), [&field] { return scalar_text(field); });
   }
-  /// A field with its own reader (an enum by name) and text.
+  /// An enum read and shown by name: `parse(name)` throws ParameterError for an unknown one,
+  /// `name(value)` gives the text.
+  template <typename E, typename Parse, typename Name>
+  void add_enum(const std::string& section, const std::string& key, E& field, Parse parse, Name name) {
+    add_custom(
+        section, key, [&field, parse](const YAML::Node& n) { field = parse(n.as<std::string>()); },
+        [&field, name] { return std::string(name(field)); });
+  }
+  /// A field with its own reader and text.
   void add_custom(const std::string& section, const std::string& key, Setter setter,
                   std::function<std::string()> text);
 

@@ -3,6 +3,7 @@
 #include <fhdrl/io/map_io.hpp>
 #include <fhdrl/learning/td3_training_config.hpp>
 
+#include "io/sim_config_fields.hpp"
 #include "io/yaml_sections.hpp"
 
 #include <yaml-cpp/yaml.h>
@@ -76,181 +77,99 @@ namespace {
 
 using yaml_sections::FieldTable;
 
-// YAML text of the field types yaml_sections::scalar_text does not cover.
-std::string text_of(double v) { return yaml_sections::scalar_text(v); }
-std::string text_of(float v) { return format_general(v, 9); }
-std::string text_of(int v) { return std::to_string(v); }
-std::string text_of(bool v) { return v ? "true" : "false"; }
-std::string text_of(std::int64_t v) { return std::to_string(v); }
-std::string text_of(std::uint64_t v) { return std::to_string(v); }
-std::string text_of(const std::string& v) { return v; }
-template <typename T>
-std::string text_of(const std::vector<T>& values) {
-  std::string out = "[";
-  for (std::size_t i = 0; i < values.size(); ++i) out += (i ? ", " : "") + text_of(values[i]);
-  return out + "]";
-}
-
-template <typename T>
-void add(FieldTable& t, const std::string& section, const std::string& key, T& field) {
-  t.add_custom(section, key, yaml_sections::set(field), [&field] { return text_of(field); });
-}
-
-// An enum read and shown by name: `parse` throws ParameterError for an unknown name.
-template <typename E, typename Parse, typename Name>
-void add_enum(FieldTable& t, const std::string& section, const std::string& key, E& field, Parse parse, Name name) {
-  t.add_custom(
-      section, key, [&field, parse](const YAML::Node& n) { field = parse(n.as<std::string>()); },
-      [&field, name] { return std::string(name(field)); });
-}
-
 void add_env_fields(FieldTable& t, Td3TrainingConfig& c) {
   NavEnvConfig& e = c.env;
-  add(t, "env", "arena_size", e.arena_size);
-  add(t, "env", "resolution", e.resolution);
-  add(t, "env", "min_boxes", e.min_boxes);
-  add(t, "env", "max_boxes", e.max_boxes);
-  add(t, "env", "box_min", e.box_min);
-  add(t, "env", "box_max", e.box_max);
-  add(t, "env", "max_walls", e.max_walls);
-  add(t, "env", "wall_min", e.wall_min);
-  add(t, "env", "wall_max", e.wall_max);
-  add(t, "env", "maps", c.map_paths);
-  add(t, "env", "map_probability", e.map_probability);
-  add(t, "env", "goal_min", e.goal_min);
-  add(t, "env", "goal_max", e.goal_max);
-  add(t, "env", "goal_tolerance", e.goal_tolerance);
-  add(t, "env", "collision_range", e.collision_range);
-  add(t, "env", "start_clearance", e.start_clearance);
-  add(t, "env", "action_period", e.action_period);
-  add(t, "env", "episode_time", e.episode_time);
-}
-
-void add_sim_fields(FieldTable& t, SimConfig& s) {
-  add(t, "sim", "physics_hz", s.physics_hz);
-  add(t, "sim", "velocity_iterations", s.velocity_iterations);
-  add(t, "sim", "position_iterations", s.position_iterations);
-  add(t, "sim", "treat_unknown_as_solid", s.treat_unknown_as_solid);
-  auto& r = s.robot;
-  add(t, "robot", "length", r.length);
-  add(t, "robot", "width", r.width);
-  add(t, "robot", "disc_footprint", r.disc_footprint);
-  add(t, "robot", "mass", r.mass);
-  add(t, "robot", "footprint_radius", r.footprint_radius);
-  add(t, "robot", "max_v", r.max_v);
-  add(t, "robot", "max_omega", r.max_omega);
-  add(t, "robot", "max_accel_v", r.max_accel_v);
-  add(t, "robot", "max_accel_omega", r.max_accel_omega);
-  LidarConfig& l = s.lidar;
-  add(t, "lidar", "beams", l.beams);
-  add(t, "lidar", "range_min", l.range_min);
-  add(t, "lidar", "range_max", l.range_max);
-  add(t, "lidar", "rate_hz", l.rate_hz);
-  add(t, "lidar", "noise_stddev", l.noise_stddev);
-  add(t, "lidar", "dropout", l.dropout);
-  add(t, "lidar", "mount_x", l.mount_x);
-  add(t, "lidar", "use_broadphase", l.use_broadphase);
-}
-
-void add_obstacle_fields(FieldTable& t, SimConfig& s) {
-  using Shape = DynamicObstaclesConfig::Shape;
-  using Motion = DynamicObstaclesConfig::Motion;
-  DynamicObstaclesConfig& o = s.obstacles;
-  add(t, "obstacles", "count", o.count);
-  add_enum(
-      t, "obstacles", "shape", o.shape,
-      [](const std::string& v) {
-        if (v != "box" && v != "cylinder")
-          throw ParameterError("obstacles.shape", "must be box or cylinder, got " + v);
-        return v == "box" ? Shape::Box : Shape::Cylinder;
-      },
-      [](Shape v) { return v == Shape::Box ? "box" : "cylinder"; });
-  add(t, "obstacles", "size", o.size);
-  add(t, "obstacles", "speed", o.speed);
-  add_enum(
-      t, "obstacles", "motion", o.motion,
-      [](const std::string& v) {
-        if (v != "patrol" && v != "bounce")
-          throw ParameterError("obstacles.motion", "must be patrol or bounce, got " + v);
-        return v == "patrol" ? Motion::Patrol : Motion::Bounce;
-      },
-      [](Motion v) { return v == Motion::Patrol ? "patrol" : "bounce"; });
-  add(t, "obstacles", "min_start_distance", o.min_start_distance);
-  add(t, "odometry", "enabled", s.odometry.enabled);
-  add(t, "odometry", "translation_stddev", s.odometry.translation_stddev);
-  add(t, "odometry", "rotation_stddev", s.odometry.rotation_stddev);
+  t.add("env", "arena_size", e.arena_size);
+  t.add("env", "resolution", e.resolution);
+  t.add("env", "min_boxes", e.min_boxes);
+  t.add("env", "max_boxes", e.max_boxes);
+  t.add("env", "box_min", e.box_min);
+  t.add("env", "box_max", e.box_max);
+  t.add("env", "max_walls", e.max_walls);
+  t.add("env", "wall_min", e.wall_min);
+  t.add("env", "wall_max", e.wall_max);
+  t.add("env", "maps", c.map_paths);
+  t.add("env", "map_probability", e.map_probability);
+  t.add("env", "goal_min", e.goal_min);
+  t.add("env", "goal_max", e.goal_max);
+  t.add("env", "goal_tolerance", e.goal_tolerance);
+  t.add("env", "collision_range", e.collision_range);
+  t.add("env", "start_clearance", e.start_clearance);
+  t.add("env", "action_period", e.action_period);
+  t.add("env", "episode_time", e.episode_time);
 }
 
 void add_observation_fields(FieldTable& t, PolicyObservationConfig& o) {
-  add(t, "observation", "sectors", o.sectors);
-  add(t, "observation", "range_max", o.range_max);
-  add(t, "observation", "goal_distance_max", o.goal_distance_max);
-  add(t, "observation", "max_v", o.max_v);
-  add(t, "observation", "max_omega", o.max_omega);
-  add(t, "observation", "max_reverse_v", o.max_reverse_v);
-  add(t, "observation", "closing_rate", o.closing_rate);
-  add(t, "observation", "closing_scale", o.closing_scale);
+  t.add("observation", "sectors", o.sectors);
+  t.add("observation", "range_max", o.range_max);
+  t.add("observation", "goal_distance_max", o.goal_distance_max);
+  t.add("observation", "max_v", o.max_v);
+  t.add("observation", "max_omega", o.max_omega);
+  t.add("observation", "max_reverse_v", o.max_reverse_v);
+  t.add("observation", "closing_rate", o.closing_rate);
+  t.add("observation", "closing_scale", o.closing_scale);
 }
 
 void add_reward_fields(FieldTable& t, RewardConfig& r) {
-  add_enum(
-      t, "reward", "kind", r.kind, [](const std::string& v) { return parse_reward_kind(v, "reward.kind"); },
+  t.add_enum(
+      "reward", "kind", r.kind, [](const std::string& v) { return parse_reward_kind(v, "reward.kind"); },
       reward_kind_name);
-  add(t, "reward", "paper_scale", r.paper_scale);
-  add(t, "reward", "paper_denominator_min", r.paper_denominator_min);
-  add(t, "reward", "progress_gain", r.progress_gain);
-  add(t, "reward", "turn_cost", r.turn_cost);
-  add(t, "reward", "time_cost", r.time_cost);
-  add(t, "reward", "proximity_range", r.proximity_range);
-  add(t, "reward", "proximity_cost", r.proximity_cost);
-  add(t, "reward", "approach_cost", r.approach_cost);
-  add(t, "reward", "approach_range", r.approach_range);
-  add(t, "reward", "approach_speed", r.approach_speed);
-  add(t, "reward", "goal_reward", r.goal_reward);
-  add(t, "reward", "collision_penalty", r.collision_penalty);
-  add(t, "reward", "drl_goal_reward", r.drl_goal_reward);
-  add(t, "reward", "drl_collision_penalty", r.drl_collision_penalty);
+  t.add("reward", "paper_scale", r.paper_scale);
+  t.add("reward", "paper_denominator_min", r.paper_denominator_min);
+  t.add("reward", "progress_gain", r.progress_gain);
+  t.add("reward", "turn_cost", r.turn_cost);
+  t.add("reward", "time_cost", r.time_cost);
+  t.add("reward", "proximity_range", r.proximity_range);
+  t.add("reward", "proximity_cost", r.proximity_cost);
+  t.add("reward", "approach_cost", r.approach_cost);
+  t.add("reward", "approach_range", r.approach_range);
+  t.add("reward", "approach_speed", r.approach_speed);
+  t.add("reward", "goal_reward", r.goal_reward);
+  t.add("reward", "collision_penalty", r.collision_penalty);
+  t.add("reward", "drl_goal_reward", r.drl_goal_reward);
+  t.add("reward", "drl_collision_penalty", r.drl_collision_penalty);
 }
 
 void add_td3_fields(FieldTable& t, Td3Config& c) {
-  add(t, "td3", "act_dim", c.act_dim);
-  add(t, "td3", "actor_hidden", c.actor_hidden);
-  add(t, "td3", "critic_hidden", c.critic_hidden);
-  add(t, "td3", "actor_lr", c.actor_lr);
-  add(t, "td3", "critic_lr", c.critic_lr);
-  add(t, "td3", "gamma", c.gamma);
-  add(t, "td3", "tau", c.tau);
-  add(t, "td3", "policy_noise", c.policy_noise);
-  add(t, "td3", "noise_clip", c.noise_clip);
-  add(t, "td3", "policy_delay", c.policy_delay);
-  add(t, "td3", "batch_size", c.batch_size);
-  add(t, "td3", "buffer_capacity", c.buffer_capacity);
+  t.add("td3", "act_dim", c.act_dim);
+  t.add("td3", "actor_hidden", c.actor_hidden);
+  t.add("td3", "critic_hidden", c.critic_hidden);
+  t.add("td3", "actor_lr", c.actor_lr);
+  t.add("td3", "critic_lr", c.critic_lr);
+  t.add("td3", "gamma", c.gamma);
+  t.add("td3", "tau", c.tau);
+  t.add("td3", "policy_noise", c.policy_noise);
+  t.add("td3", "noise_clip", c.noise_clip);
+  t.add("td3", "policy_delay", c.policy_delay);
+  t.add("td3", "batch_size", c.batch_size);
+  t.add("td3", "buffer_capacity", c.buffer_capacity);
 }
 
 void add_schedule_fields(FieldTable& t, Td3TrainingConfig& c) {
-  add(t, "noise", "sigma_start", c.noise.sigma_start);
-  add(t, "noise", "sigma_min", c.noise.sigma_min);
-  add(t, "noise", "decay_steps", c.noise.decay_steps);
-  add(t, "training", "total_steps", c.total_steps);
-  add(t, "training", "start_steps", c.start_steps);
-  add(t, "training", "updates_per_step", c.updates_per_step);
-  add(t, "training", "curriculum_goal_max", c.curriculum_goal_max);
-  add(t, "training", "curriculum_steps", c.curriculum_steps);
-  add(t, "training", "eval_every", c.eval_every);
-  add(t, "training", "eval_episodes", c.eval_episodes);
-  add(t, "training", "eval_dynamic_obstacles", c.eval_dynamic_obstacles);
-  add(t, "training", "shield", c.shield);
-  add(t, "training", "checkpoint_every", c.checkpoint_every);
-  add(t, "training", "log_every", c.log_every);
-  add(t, "training", "seed", c.seed);
+  t.add("noise", "sigma_start", c.noise.sigma_start);
+  t.add("noise", "sigma_min", c.noise.sigma_min);
+  t.add("noise", "decay_steps", c.noise.decay_steps);
+  t.add("training", "total_steps", c.total_steps);
+  t.add("training", "start_steps", c.start_steps);
+  t.add("training", "updates_per_step", c.updates_per_step);
+  t.add("training", "curriculum_goal_max", c.curriculum_goal_max);
+  t.add("training", "curriculum_steps", c.curriculum_steps);
+  t.add("training", "eval_every", c.eval_every);
+  t.add("training", "eval_episodes", c.eval_episodes);
+  t.add("training", "eval_dynamic_obstacles", c.eval_dynamic_obstacles);
+  t.add("training", "shield", c.shield);
+  t.add("training", "checkpoint_every", c.checkpoint_every);
+  t.add("training", "log_every", c.log_every);
+  t.add("training", "seed", c.seed);
 }
 
 // The one table of keys: the loader applies it and td3_training_config_fields() lists it.
 FieldTable field_table(Td3TrainingConfig& c) {
   FieldTable t;
   add_env_fields(t, c);
-  add_sim_fields(t, c.env.sim);
-  add_obstacle_fields(t, c.env.sim);
+  yaml_sections::add_sim_fields(t, c.env.sim);
+  yaml_sections::add_obstacle_fields(t, c.env.sim.obstacles);
+  yaml_sections::add_odometry_fields(t, c.env.sim.odometry);
   add_observation_fields(t, c.env.observation);
   add_reward_fields(t, c.env.reward);
   add_td3_fields(t, c.td3);

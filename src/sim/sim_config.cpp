@@ -28,6 +28,26 @@ void DynamicObstaclesConfig::validate() const {
   require(non_negative(min_start_distance), "obstacles.min_start_distance", ">= 0 metres", min_start_distance);
 }
 
+const char* to_string(DynamicObstaclesConfig::Shape shape) {
+  return shape == DynamicObstaclesConfig::Shape::Box ? "box" : "cylinder";
+}
+
+const char* to_string(DynamicObstaclesConfig::Motion motion) {
+  return motion == DynamicObstaclesConfig::Motion::Patrol ? "patrol" : "bounce";
+}
+
+DynamicObstaclesConfig::Shape parse_obstacle_shape(const std::string& name, const std::string& field) {
+  if (name == "box") return DynamicObstaclesConfig::Shape::Box;
+  if (name == "cylinder") return DynamicObstaclesConfig::Shape::Cylinder;
+  throw ParameterError(field, "must be box or cylinder, got " + name);
+}
+
+DynamicObstaclesConfig::Motion parse_obstacle_motion(const std::string& name, const std::string& field) {
+  if (name == "patrol") return DynamicObstaclesConfig::Motion::Patrol;
+  if (name == "bounce") return DynamicObstaclesConfig::Motion::Bounce;
+  throw ParameterError(field, "must be patrol or bounce, got " + name);
+}
+
 void OdometryNoiseConfig::validate() const {
   require(non_negative(translation_stddev), "odometry.translation_stddev", ">= 0", translation_stddev);
   require(non_negative(rotation_stddev), "odometry.rotation_stddev", ">= 0", rotation_stddev);

@@ -3,6 +3,8 @@
 /// Defaults are the Turtlebot3 waffle_pi with its LDS-01 lidar (docs/design/references.md).
 #include <fhdrl/core/robot_description.hpp>
 
+#include <string>
+
 namespace fhdrl {
 
 /// LDS-01 style 2D lidar, mounted at the robot centre unless mount_x says otherwise.
@@ -41,6 +43,13 @@ struct DynamicObstaclesConfig {
   /// Throws ParameterError naming the field and value.
   void validate() const;
 };
+
+/// "box" or "cylinder" / "patrol" or "bounce": the names the config files use.
+const char* to_string(DynamicObstaclesConfig::Shape shape);
+const char* to_string(DynamicObstaclesConfig::Motion motion);
+/// The shape or motion of that name; ParameterError naming `field` and the valid names otherwise.
+DynamicObstaclesConfig::Shape parse_obstacle_shape(const std::string& name, const std::string& field);
+DynamicObstaclesConfig::Motion parse_obstacle_motion(const std::string& name, const std::string& field);
 
 /// Odometry drift, a random walk: each step's travelled distance ds and turned angle dθ get
 /// Gaussian errors with variance translation_stddev²·|ds| and rotation_stddev²·|dθ|, so after 1 m
