@@ -5,6 +5,7 @@ option(FHDRL_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(FHDRL_BUILD_APPS "Build the command-line apps" ON)
 option(FHDRL_BUILD_BENCHMARKS "Build fhdrl_microbench (Google Benchmark)" OFF)
 option(FHDRL_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(FHDRL_BUILD_PYTHON "Build the nanobind extension of the Python package (python/; pip sets this)" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -84,6 +85,10 @@ endif()
 
 if(FHDRL_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+
+if(FHDRL_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 # ---- install + package config so that find_package(fhdrl) works ----

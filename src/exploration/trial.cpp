@@ -89,7 +89,7 @@ struct ExplorationTrial::Impl {
   std::vector<std::pair<Vec2, double>> preempted;  // goal points left for a better one, and when
 
   Impl(const OccupancyGrid& ground_truth, const ExplorationConfig& cfg, const Pose2& start, std::uint64_t seed,
-       std::unique_ptr<Controller> ctrl)
+       std::unique_ptr<Controller> ctrl, std::unique_ptr<FrontierSelector> chooser)
       : truth(ground_truth),
         config((cfg.validate(), cfg)),  // validated before any member is built from it
         sim(truth, config.sim, start, seed),
@@ -97,7 +97,7 @@ struct ExplorationTrial::Impl {
         inflater(config.inflation),
         costmap(truth.geometry),  // all unknown, as the mapper starts
         detector(config.frontier),
-        selector(make_selector(config.selector, config.heuristic)),
+        selector(chooser ? std::move(chooser) : make_selector(config.selector, config.heuristic)),
         planner(config.planner),
         controller(ctrl ? std::move(ctrl) : std::make_unique<RegulatedPurePursuit>(config.controller)),
         recovery(make_default_recovery()),
@@ -404,8 +404,9 @@ struct ExplorationTrial::Impl {
 };
 
 ExplorationTrial::ExplorationTrial(const OccupancyGrid& ground_truth, const ExplorationConfig& config,
-                                   const Pose2& start, std::uint64_t seed, std::unique_ptr<Controller> controller)
-    : impl_(std::make_unique<Impl>(ground_truth, config, start, seed, std::move(controller))) {}
+                                   const Pose2& start, std::uint64_t seed, std::unique_ptr<Controller> controller,
+                                   std::unique_ptr<FrontierSelector> selector)
+    : impl_(std::make_unique<Impl>(ground_truth, config, start, seed, std::move(controller), std::move(selector))) {}
 
 ExplorationTrial::~ExplorationTrial() = default;
 
@@ -422,6 +423,7 @@ bool ExplorationTrial::finished() const { return impl_->done; }
 const TrialResult& ExplorationTrial::result() const { return impl_->result; }
 double ExplorationTrial::time() const { return impl_->sim.time(); }
 Pose2 ExplorationTrial::pose() const { return impl_->sim.pose(); }
+double ExplorationTrial::distance() const { return impl_->sim.distance_travelled(); }
 double ExplorationTrial::exploration_rate() const { return impl_->area.exploration_rate(impl_->mapper->grid()); }
 const OccupancyGrid& ExplorationTrial::ground_truth() const { return impl_->truth; }
 const OccupancyGrid& ExplorationTrial::explored() const { return impl_->mapper->grid(); }

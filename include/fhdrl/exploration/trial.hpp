@@ -6,6 +6,7 @@
 #include <fhdrl/core/occupancy_grid.hpp>
 #include <fhdrl/exploration/exploration_config.hpp>
 #include <fhdrl/frontier/frontier.hpp>
+#include <fhdrl/scoring/frontier_selector.hpp>
 
 #include <cstdint>
 #include <functional>
@@ -62,9 +63,12 @@ struct TrialResult {
 class ExplorationTrial {
  public:
   /// Sets up the world and the robot. `controller` follows the global plan (the classical one when
-  /// null). Throws ParameterError for a bad config or a start pose in or too close to a wall.
+  /// null); `selector` chooses the goals (make_selector(config.selector) when null: a caller's own
+  /// selector, e.g. a learned one, sees the same candidates — reachable, not blacklisted — as a
+  /// built-in one). Throws ParameterError for a bad config or a start pose in or too close to a wall.
   ExplorationTrial(const OccupancyGrid& ground_truth, const ExplorationConfig& config, const Pose2& start,
-                   std::uint64_t seed, std::unique_ptr<Controller> controller = nullptr);
+                   std::uint64_t seed, std::unique_ptr<Controller> controller = nullptr,
+                   std::unique_ptr<FrontierSelector> selector = nullptr);
   ~ExplorationTrial();
   ExplorationTrial(const ExplorationTrial&) = delete;
   ExplorationTrial& operator=(const ExplorationTrial&) = delete;
@@ -79,6 +83,7 @@ class ExplorationTrial {
   const TrialResult& result() const;
   double time() const;                        ///< simulated seconds
   Pose2 pose() const;                         ///< ground truth, map frame
+  double distance() const;                    ///< ground-truth path length so far, metres
   double exploration_rate() const;            ///< percent
   const OccupancyGrid& ground_truth() const;
   const OccupancyGrid& explored() const;      ///< the robot's own map

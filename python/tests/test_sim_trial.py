@@ -1,0 +1,57 @@
+"""The simulator and whole exploration trials from Python."""
+from __future__ import annotations
+
+import json
+import subprocess
+
+import numpy as np
+import pytest
+
+import fhdrl
+
+
+def test_simulation_steps_and_scans(scenario1):
+    grid = fhdrl.load_map(scenario1).grid
+    config = fhdrl.exploration_config()
+    start = fhdrl.default_start_pose(grid, config, 1)
+    sim = fhdrl.Simulation(grid, config, start, 1)
+    scan = sim.scan
+    assert scan.dtype == np.float32 and scan.shape == (360,)
+    assert np.isfinite(scan).any()
+    sim.step_for(0.2, 0.0, 1.0)
+    assert sim.time == pytest.approx(1.0)
+    # 0.2 m/s for 1 s with a 2.5 m/s^2 ramp: just under 0.2 m forward.
+    assert 0.15 < sim.distance_travelled <= 0.2 + 1e-9
+
+
+def test_start_in_a_wall_is_a_parameter_error(scenario1):
+    grid = fhdrl.load_map(scenario1).grid
+    with pytest.raises(fhdrl.ParameterError):
+        fhdrl.Simulation(grid, fhdrl.exploration_config(), fhdrl.Pose2(0.0, 0.0, 0.0), 1)
+
+
+def test_trial_is_deterministic_and_matches_the_ticked_run(scenario1):
+    a = fhdrl.run_trial(scenario1, selector="nf", seed=2)
+    grid = fhdrl.load_map(scenario1).grid
+    config = fhdrl.exploration_config(overrides={"heuristic.selector": "nf"})
+    b = fhdrl.ExplorationTrial(grid, config, None, 2)
+    ticks = 0
+    while b.tick():
+        ticks += 1
+        assert b.explored.data.shape == (grid.height, grid.width)
+    assert a.result.completed and b.result.completed
+    assert a.result.exploration_rate >= 95.0
+    assert (a.result.time_s, a.result.distance_m, a.result.goals) == (b.result.time_s, b.result.distance_m, b.result.goals)
+    assert np.array_equal(a.explored.data, b.explored.data)
+    assert ticks == round(b.result.time_s * 20) - 1
+
+
+def test_trial_equals_fhdrl_explore(scenario1, build_dir, tmp_path):
+    trial = fhdrl.run_trial(scenario1, selector="nf", seed=3)
+    out = tmp_path / "explore"
+    subprocess.run([str(build_dir / "fhdrl_explore"), "--map", scenario1, "--selector", "nf", "--seed", "3",
+                    "--out", str(out)], check=True, capture_output=True)
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["completed"] == trial.result.completed
+    assert summary["time_s"] == pytest.approx(trial.result.time_s, abs=1e-6)
+    assert summary["distance_m"] == pytest.approx(trial.result.distance_m, abs=1e-3)
