@@ -84,3 +84,21 @@ def test_config_round_trips_through_yaml_text():
 def test_unknown_selector_is_a_parameter_error_listing_the_names():
     with pytest.raises(fhdrl.ParameterError, match="nf"):
         fhdrl.select(ascii_grid(["...."]), (0.1, 0.05, 0.0), selector="nearest")
+
+
+def test_error_messages_are_the_apps_own(build_dir, tmp_path):
+    import subprocess
+
+    missing = str(tmp_path / "missing.yaml")
+    with pytest.raises(fhdrl.FileError) as error:
+        fhdrl.load_map(missing)
+    app = subprocess.run([str(build_dir / "fhdrl_explore"), "--map", missing], capture_output=True, text=True)
+    assert app.returncode == 1
+    assert f"error: {error.value}" in app.stderr
+
+
+def test_corrupt_weights_are_a_format_error_naming_the_file(tmp_path):
+    path = tmp_path / "actor.safetensors"
+    path.write_bytes(b"\x10\x00\x00\x00\x00\x00\x00\x00{not json}      ")
+    with pytest.raises(fhdrl.FormatError, match="actor.safetensors"):
+        fhdrl.load_weights(str(path))

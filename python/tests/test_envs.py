@@ -141,3 +141,16 @@ def test_explore_episode_is_deterministic(scenario1):
             infos.append((info["time_s"], info["distance_m"]))
         return infos
     assert episode() == episode()
+
+
+def test_stepping_an_ended_or_unstarted_episode_is_an_error(scenario1):
+    env = fhdrl.envs.LocalNavEnv()
+    env.reset(seed=1)
+    done = False
+    while not done:
+        _, _, terminated, truncated, _ = env.step(np.array([1.0, 0.0], np.float32))
+        done = terminated or truncated
+    with pytest.raises(fhdrl.Error, match="reset"):
+        env.step(np.array([1.0, 0.0], np.float32))
+    with pytest.raises(fhdrl.Error, match="reset"):
+        fhdrl.envs.ExploreEnv(map=scenario1).step(0)
