@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <queue>
 #include <string>
 
 namespace fhdrl {
@@ -321,6 +323,67 @@ TEST(PathDistanceField, InscribedStartUsesNearestTraversableCell) {
   start = pd.compute(cm, {0.5, 0.5}, 0.5);
   EXPECT_FALSE(start.has_value());
   EXPECT_TRUE(std::isinf(pd.at({4, 2})));
+}
+
+// The field's labels against a textbook heap Dijkstra written here (a different algorithm with the
+// same arithmetic: each label is the previous one plus one step, in double). Random costmaps with
+// every cost class, including inscribed and unknown cells, and a seed inside an inscribed cell.
+std::vector<double> heap_dijkstra(const Costmap& cm, Cell seed, double seed_dist) {
+  const GridGeometry& g = cm.geometry;
+  std::vector<double> d(g.size(), PathDistanceField::kUnreachable);
+  using Entry = std::pair<double, std::size_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  d[g.index(seed)] = seed_dist;
+  open.push({seed_dist, g.index(seed)});
+  const auto ok = [&](int x, int y) { return g.contains(Cell{x, y}) && Costmap::traversable(cm.at(Cell{x, y})); };
+  while (!open.empty()) {
+    const auto [dist, i] = open.top();
+    open.pop();
+    if (dist > d[i]) continue;
+    const Cell c = g.cell(i);
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        if ((dx == 0 && dy == 0) || !ok(c.x + dx, c.y + dy)) continue;
+        if (dx != 0 && dy != 0 && (!ok(c.x + dx, c.y) || !ok(c.x, c.y + dy))) continue;
+        const double step = (dx != 0 && dy != 0 ? std::sqrt(2.0) : 1.0) * g.resolution;
+        const std::size_t j = g.index({c.x + dx, c.y + dy});
+        if (dist + step < d[j]) {
+          d[j] = dist + step;
+          open.push({d[j], j});
+        }
+      }
+  }
+  return d;
+}
+
+TEST(PathDistanceField, EqualsAHeapDijkstraBitForBit) {
+  Rng rng(7);
+  PathDistanceField pd;
+  for (int trial = 0; trial < 20; ++trial) {
+    const int w = 20 + static_cast<int>(rng.uniform_int(60)), h = 20 + static_cast<int>(rng.uniform_int(60));
+    const double res = trial % 2 == 0 ? 0.05 : 0.032;
+    Costmap cm(GridGeometry{w, h, res, {-1.0, 2.0}});
+    const std::uint8_t classes[] = {0, 0, 0, 0, 17, 120, 252, Costmap::kInscribed, Costmap::kLethal,
+                                    Costmap::kNoInformation};
+    for (auto& v : cm.data) v = classes[rng.uniform_int(10)];
+    const Cell s{static_cast<int>(rng.uniform_int(w)), static_cast<int>(rng.uniform_int(h))};
+    cm.at(s) = trial % 3 == 0 ? Costmap::kInscribed : 0;
+    const auto seed = pd.compute(cm, cm.geometry.center(s), 3 * res);
+    if (!seed) {
+      for (std::size_t i = 0; i < cm.data.size(); ++i) EXPECT_TRUE(std::isinf(pd.at(cm.geometry.cell(i))));
+      continue;
+    }
+    const double seed_dist = *seed == s ? 0.0 : (cm.geometry.center(*seed) - cm.geometry.center(s)).norm();
+    const std::vector<double> want = heap_dijkstra(cm, *seed, seed_dist);
+    for (std::size_t i = 0; i < cm.data.size(); ++i) ASSERT_EQ(pd.at(cm.geometry.cell(i)), want[i]) << trial << " " << i;
+    // Bounded to a few targets: exact for those.
+    std::vector<Cell> targets;
+    for (int k = 0; k < 4; ++k)
+      targets.push_back({static_cast<int>(rng.uniform_int(w)), static_cast<int>(rng.uniform_int(h))});
+    pd.compute_until(cm, cm.geometry.center(s), targets, 3 * res);
+    for (const Cell& t : targets)
+      if (Costmap::traversable(cm.at(t))) EXPECT_EQ(pd.at(t), want[cm.geometry.index(t)]) << trial;
+  }
 }
 
 TEST(FrontierConfig, ValidateNamesTheField) {

@@ -36,19 +36,29 @@ class PathDistanceField {
   /// Path distance to a cell, metres; +inf when unreachable or off the grid.
   double at(Cell c) const {
     if (!geometry_.contains(c)) return kUnreachable;
-    return dist_[geometry_.index(c)];
+    const std::size_t i = padded(c);
+    return state_[i] >= kLabelled ? dist_[i] : kUnreachable;
   }
   /// Geometry of the last computed field (cells, metres).
   const GridGeometry& geometry() const { return geometry_; }
 
  private:
-  std::optional<Cell> search(const Costmap& costmap, const Vec2& start, double start_search_radius_m,
-                             const std::vector<Cell>* targets);
+  static constexpr std::size_t kBuckets = 4;  ///< a step spans at most two buckets (sqrt 2 < 2), plus the current
+  static constexpr std::uint8_t kBlocked = 0, kOpen = 1, kLabelled = 2, kExpanded = 3;
+
+  std::size_t padded(Cell c) const { return (static_cast<std::size_t>(c.y) + 1) * padded_width_ + c.x + 1; }
+  void mark_traversable(const Costmap& costmap);
+  void settle_by_buckets(std::size_t seed, double seed_dist, std::vector<std::size_t>* pending);
+  bool all_settled(std::vector<std::size_t>& pending, std::size_t done_bucket) const;
 
   GridGeometry geometry_;
+  // Both grids have a one-cell blocked border (padded_width_ = width + 2). A distance is valid only
+  // where the state is kLabelled or kExpanded, so a new field never clears the old distances.
+  std::size_t padded_width_ = 2;
+  std::vector<std::uint8_t> state_;
   std::vector<double> dist_;
-  std::vector<std::pair<double, std::uint32_t>> heap_;
-  std::vector<std::uint32_t> pending_;  ///< target indices not yet settled (compute_until)
+  std::vector<std::uint32_t> buckets_[kBuckets];  ///< cell indices by floor(distance / resolution), a ring
+  std::vector<std::size_t> pending_;              ///< target indices not yet settled (compute_until)
 };
 
 }  // namespace fhdrl
