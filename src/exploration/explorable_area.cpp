@@ -74,4 +74,25 @@ double ExplorableArea::exploration_rate(const OccupancyGrid& explored) const {
   return 100.0 * static_cast<double>(known) / static_cast<double>(count_);
 }
 
+void ExplorableArea::track(const OccupancyGrid& explored, const CellRect& changed) {
+  if (known_.size() != mask_.size()) known_.assign(mask_.size(), 0);
+  const CellRect r = changed.clipped(geometry_.bounds());
+  if (r.empty()) return;
+  const std::int8_t* data = explored.data.data();
+  for (int y = r.y0; y < r.y1; ++y) {
+    const std::size_t row = static_cast<std::size_t>(y) * geometry_.width;
+    for (std::size_t i = row + r.x0; i < row + r.x1; ++i) {
+      const std::uint8_t now = mask_[i] & static_cast<std::uint8_t>(data[i] >= 0 && data[i] < OccupancyGrid::kOccupiedThreshold);
+      known_count_ += now;
+      known_count_ -= known_[i];
+      known_[i] = now;
+    }
+  }
+}
+
+double ExplorableArea::tracked_rate() const {
+  if (count_ == 0) return 0.0;
+  return 100.0 * static_cast<double>(known_count_) / static_cast<double>(count_);
+}
+
 }  // namespace fhdrl

@@ -112,6 +112,7 @@ struct ExplorationTrial::Impl {
   void integrate_scan() {
     mapper->integrate(sim.last_scan(), sim.sensor_pose());
     map_changed = map_changed.united(mapper->last_changed());
+    area.track(mapper->grid(), mapper->last_changed());
     map_dirty = true;
   }
 
@@ -170,7 +171,7 @@ struct ExplorationTrial::Impl {
     const Vec2 p = sim.pose().position();
     if ((p - result.trajectory.back()).norm() >= config.loop.trajectory_spacing_m) result.trajectory.push_back(p);
     if (t + 1e-9 >= next_timeline) {
-      result.timeline.push_back({t, sim.distance_travelled(), area.exploration_rate(mapper->grid())});
+      result.timeline.push_back({t, sim.distance_travelled(), area.tracked_rate()});
       next_timeline += config.loop.timeline_period_s;
     }
   }
@@ -182,7 +183,7 @@ struct ExplorationTrial::Impl {
     result.end_reason = reason;
     result.time_s = sim.time();
     result.distance_m = sim.distance_travelled();
-    result.exploration_rate = area.exploration_rate(mapper->grid());
+    result.exploration_rate = area.tracked_rate();
     result.collisions = sim.collisions();
     if (result.timeline.empty() || result.timeline.back().t_s < result.time_s)
       result.timeline.push_back({result.time_s, result.distance_m, result.exploration_rate});
@@ -422,7 +423,7 @@ bool ExplorationTrial::finished() const { return impl_->done; }
 const TrialResult& ExplorationTrial::result() const { return impl_->result; }
 double ExplorationTrial::time() const { return impl_->sim.time(); }
 Pose2 ExplorationTrial::pose() const { return impl_->sim.pose(); }
-double ExplorationTrial::exploration_rate() const { return impl_->area.exploration_rate(impl_->mapper->grid()); }
+double ExplorationTrial::exploration_rate() const { return impl_->area.tracked_rate(); }
 const OccupancyGrid& ExplorationTrial::ground_truth() const { return impl_->truth; }
 const OccupancyGrid& ExplorationTrial::explored() const { return impl_->mapper->grid(); }
 const Costmap& ExplorationTrial::costmap() const { return impl_->costmap; }

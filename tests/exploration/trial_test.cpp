@@ -86,6 +86,30 @@ TEST(ExplorationTrial, SameSeedSameSummaryBitForBit) {
   EXPECT_NE(a, run(8));
 }
 
+// The trial keeps its exploration rate from the mapper's changed cells; after every tick it must
+// equal a full count over the whole map, on two maps and with the OctoMap backend too.
+TEST(ExplorableArea, TrackedRateEqualsAFullCountAfterEveryTick) {
+  const std::pair<const char*, const char*> runs[] = {{"scenario1", "logodds"}, {"scenario1", "octomap"}, {"scenario2", "logodds"}};
+  for (const auto& [name, mapper] : runs) {
+    const LoadedMap map = load_map(data_dir() + "/maps/" + name + ".yaml");
+    {
+      ExplorationConfig config = fast_config();
+      config.loop.time_limit_s = 120.0;
+      config.mapper = mapper;
+      const Pose2 start = default_start_pose(map.grid, config, 3);
+      const ExplorableArea area(map.grid, start, config.inflation);
+      ExplorationTrial trial(map.grid, config, start, 3);
+      int ticks = 0;
+      trial.run([&](const ExplorationTrial& t) {
+        ASSERT_EQ(t.exploration_rate(), area.exploration_rate(t.explored())) << name << " " << mapper << " tick " << ticks;
+        ++ticks;
+      });
+      EXPECT_GT(ticks, 100);
+      EXPECT_GT(trial.exploration_rate(), 10.0) << name;
+    }
+  }
+}
+
 TEST(ExplorationTrial, ScenarioOneCompletes) {
   const LoadedMap map = load_map(data_dir() + "/maps/scenario1.yaml");
   for (std::uint64_t seed : {1, 2}) {

@@ -29,10 +29,20 @@ class ExplorableArea {
   /// Percentage (0..100) of the counted cells that `explored` (same geometry) knows as free.
   double exploration_rate(const OccupancyGrid& explored) const;
 
+  /// Incremental exploration_rate: updates the count of counted cells known as free from the cells
+  /// of `explored` (same geometry) inside `changed` (cells), which must hold every cell changed
+  /// since the last call; the first call's reference is an all-unknown map, as a mapper starts.
+  void track(const OccupancyGrid& explored, const CellRect& changed);
+  /// Percentage (0..100) of the counted cells known as free at the last track(); equal to
+  /// exploration_rate() of that map, at the cost of the changed cells instead of the whole grid.
+  double tracked_rate() const;
+
  private:
   GridGeometry geometry_;
   std::vector<std::uint8_t> mask_;
   std::size_t count_ = 0;
+  std::vector<std::uint8_t> known_;  ///< 1 where a counted cell was known free at the last track()
+  std::size_t known_count_ = 0;
 };
 
 }  // namespace fhdrl
