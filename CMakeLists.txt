@@ -5,6 +5,7 @@ option(FHDRL_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(FHDRL_BUILD_APPS "Build the command-line apps" ON)
 option(FHDRL_BUILD_BENCHMARKS "Build fhdrl_microbench (Google Benchmark)" OFF)
 option(FHDRL_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(FHDRL_LEARNER_SIMD "Batched Mlp products (training) on an AVX-512 or AVX2+FMA GEMM where the CPU has it (checked at run time); the single-sample forward (inference) is never affected" ON)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -48,6 +49,26 @@ fhdrl_add_module(learning    PUBLIC fhdrl::core fhdrl::io fhdrl::nn fhdrl::sim f
                              PRIVATE nlohmann_json::nlohmann_json yaml-cpp)
 fhdrl_add_module(benchmark   PUBLIC fhdrl::exploration fhdrl::io fhdrl::viz
                              PRIVATE nlohmann_json::nlohmann_json)
+
+# The only files compiled beyond the default target (each renames Eigen, see their header
+# comments); everything else, inference included, rounds exactly as before.
+if(FHDRL_LEARNER_SIMD)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag("-mavx2 -mfma" FHDRL_COMPILER_TAKES_AVX2)
+  check_cxx_compiler_flag("-mavx512f -mfma" FHDRL_COMPILER_TAKES_AVX512)
+  if(FHDRL_COMPILER_TAKES_AVX2)
+    set_source_files_properties(${PROJECT_SOURCE_DIR}/src/nn/sgemm_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+    target_compile_definitions(fhdrl_nn PRIVATE FHDRL_HAVE_AVX2_KERNEL)
+  endif()
+  if(FHDRL_COMPILER_TAKES_AVX512)
+    set_source_files_properties(${PROJECT_SOURCE_DIR}/src/nn/sgemm_avx512.cpp PROPERTIES COMPILE_OPTIONS
+                                "-mavx512f;-mfma;-Wno-maybe-uninitialized")  # GCC 12 false positive in avx512fintrin.h
+    target_compile_definitions(fhdrl_nn PRIVATE FHDRL_HAVE_AVX512_KERNEL)
+  endif()
+  if(NOT FHDRL_COMPILER_TAKES_AVX2 AND NOT FHDRL_COMPILER_TAKES_AVX512)
+    message(STATUS "fhdrl: the compiler takes neither -mavx2 nor -mavx512f; training uses the portable GEMM")
+  endif()
+endif()
 
 add_library(fhdrl INTERFACE)
 add_library(fhdrl::fhdrl ALIAS fhdrl)

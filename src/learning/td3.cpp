@@ -201,8 +201,8 @@ Td3Losses Td3::update(Rng& rng) {
     const auto& q = critic1_.forward(critic_input_);
     losses.actor_loss = -q.mean();
     grad_q_.setConstant(1, q.cols(), -1.0f / static_cast<float>(q.cols()));
-    // Only the input gradient of Q1 is wanted; Q1's own parameter gradients are discarded.
-    critic1_.backward(grad_q_, &grad_critic_input_);
+    // Only the input gradient of Q1 is wanted: Q1's parameter gradients are not computed.
+    critic1_.backward_input_only(grad_q_, grad_critic_input_);
     actor_.backward(grad_critic_input_.bottomRows(config_.act_dim));
     actor_opt_.step(actor_);
     actor_target_.polyak_update(actor_, config_.tau);

@@ -1,6 +1,8 @@
 #include <fhdrl/core/error.hpp>
 #include <fhdrl/nn/mlp.hpp>
 
+#include "nn/sgemm.hpp"
+
 #include <cassert>
 #include <cmath>
 #include <string>
@@ -24,13 +26,51 @@ void apply_activation(const Activation& act, Eigen::MatrixBase<Derived>& x) {
   }
 }
 
-// delta <- delta * act'(pre), with post = act(pre) (tanh' is cheaper from the output).
+// out <- act(out + bias) in place, out holding W x. Only LeakyRelu keeps the pre-activation (in
+// pre): for the other kinds the derivative follows from the output (multiply_by_derivative).
+template <typename Matrix, typename Vector>
+void add_bias_and_activate(const Activation& act, const Vector& bias, Matrix& out, Matrix& pre) {
+  using Scalar = typename Matrix::Scalar;
+  switch (act.kind) {
+    case ActivationKind::Identity: out.colwise() += bias; break;
+    case ActivationKind::Relu: {
+      // A plain loop: it vectorises, where Eigen 3.4's select() runs one coefficient at a time.
+      const Eigen::Index rows = out.rows();
+      for (Eigen::Index c = 0; c < out.cols(); ++c) {
+        Scalar* column = out.data() + c * rows;
+        for (Eigen::Index r = 0; r < rows; ++r) {
+          const Scalar y = column[r] + bias[r];
+          column[r] = y > Scalar(0) ? y : Scalar(0);
+        }
+      }
+      break;
+    }
+    case ActivationKind::LeakyRelu: {
+      const Scalar slope = static_cast<Scalar>(act.slope);
+      pre = out.colwise() + bias;
+      out = (pre.array() > Scalar(0)).select(pre.array(), slope * pre.array()).matrix();
+      break;
+    }
+    case ActivationKind::Tanh:
+      out.colwise() += bias;
+      out = out.array().tanh().matrix();
+      break;
+  }
+}
+
+// delta <- delta * act'(pre), from post = act(pre): relu(x) > 0 exactly when x > 0, and tanh' is
+// 1 - tanh^2. pre is read for LeakyRelu only (a negative slope breaks the sign argument).
 template <typename Matrix>
 void multiply_by_derivative(const Activation& act, const Matrix& pre, const Matrix& post, Matrix& delta) {
   using Scalar = typename Matrix::Scalar;
   switch (act.kind) {
     case ActivationKind::Identity: break;
-    case ActivationKind::Relu: delta = (pre.array() > Scalar(0)).select(delta.array(), Scalar(0)).matrix(); break;
+    case ActivationKind::Relu: {
+      const Scalar* y = post.data();
+      Scalar* d = delta.data();
+      for (Eigen::Index i = 0; i < delta.size(); ++i) d[i] = y[i] > Scalar(0) ? d[i] : Scalar(0);
+      break;
+    }
     case ActivationKind::LeakyRelu: {
       const Scalar slope = static_cast<Scalar>(act.slope);
       delta = (pre.array() > Scalar(0)).select(delta.array(), slope * delta.array()).matrix();
@@ -38,6 +78,32 @@ void multiply_by_derivative(const Activation& act, const Matrix& pre, const Matr
     }
     case ActivationKind::Tanh: delta.array() *= Scalar(1) - post.array().square(); break;
   }
+}
+
+// dst = op(a) * op(b), dst already shaped. Double (gradient checks) keeps Eigen's product.
+template <typename Matrix>
+void multiply(const Matrix& a, bool transpose_a, const Matrix& b, bool transpose_b, Matrix& dst) {
+  if (!transpose_a && !transpose_b) {
+    dst.noalias() = a * b;
+  } else if (!transpose_a) {
+    dst.noalias() = a * b.transpose();
+  } else if (!transpose_b) {
+    dst.noalias() = a.transpose() * b;
+  } else {
+    dst.noalias() = a.transpose() * b.transpose();
+  }
+}
+
+detail::ConstBlock block(const Eigen::MatrixXf& m) {
+  return {m.data(), static_cast<int>(m.rows()), static_cast<int>(m.cols()), static_cast<int>(m.rows())};
+}
+
+// Float, the training path: the widest GEMM kernel this CPU runs (nn/sgemm.hpp).
+void multiply(const Eigen::MatrixXf& a, bool transpose_a, const Eigen::MatrixXf& b, bool transpose_b,
+              Eigen::MatrixXf& dst) {
+  const auto ld = static_cast<int>(dst.rows());
+  detail::sgemm(block(a), transpose_a, block(b), transpose_b,
+                {dst.data(), static_cast<int>(dst.rows()), static_cast<int>(dst.cols()), ld});
 }
 
 void validate_shape(const std::vector<int>& sizes, const std::vector<Activation>& activations) {
@@ -130,29 +196,41 @@ const typename BasicMlp<Scalar>::Matrix& BasicMlp<Scalar>::forward(const Eigen::
   for (std::size_t l = 0; l < layers_.size(); ++l) {
     const Layer& layer = layers_[l];
     const Matrix& x = l == 0 ? batch_input_ : post_[l - 1];
-    pre_[l].noalias() = layer.weight * x;
-    pre_[l].colwise() += layer.bias;
-    post_[l] = pre_[l];
-    apply_activation(layer.activation, post_[l]);
+    post_[l].resize(layer.weight.rows(), x.cols());
+    multiply(layer.weight, false, x, false, post_[l]);
+    add_bias_and_activate(layer.activation, layer.bias, post_[l], pre_[l]);
   }
   return post_.back();
 }
 
 template <typename Scalar>
 void BasicMlp<Scalar>::backward(const Eigen::Ref<const Matrix>& grad_output, Matrix* grad_input) {
+  backpropagate(grad_output, grad_input, true);
+}
+
+template <typename Scalar>
+void BasicMlp<Scalar>::backward_input_only(const Eigen::Ref<const Matrix>& grad_output, Matrix& grad_input) {
+  backpropagate(grad_output, &grad_input, false);
+}
+
+template <typename Scalar>
+void BasicMlp<Scalar>::backpropagate(const Eigen::Ref<const Matrix>& grad_output, Matrix* grad_input,
+                                     bool parameter_gradients) {
   assert(!layers_.empty() && grad_output.rows() == sizes_.back() && grad_output.cols() == post_.back().cols());
   const std::size_t last = layers_.size() - 1;
   delta_[last] = grad_output;
   for (std::size_t l = last + 1; l-- > 0;) {
     Layer& layer = layers_[l];
     multiply_by_derivative(layer.activation, pre_[l], post_[l], delta_[l]);
-    const Matrix& x = l == 0 ? batch_input_ : post_[l - 1];
-    layer.grad_weight.noalias() = delta_[l] * x.transpose();
-    layer.grad_bias.noalias() = delta_[l].rowwise().sum();
-    if (l > 0) {
-      delta_[l - 1].noalias() = layer.weight.transpose() * delta_[l];
-    } else if (grad_input) {
-      grad_input->noalias() = layer.weight.transpose() * delta_[0];
+    if (parameter_gradients) {
+      const Matrix& x = l == 0 ? batch_input_ : post_[l - 1];
+      multiply(delta_[l], false, x, true, layer.grad_weight);
+      layer.grad_bias.noalias() = delta_[l].rowwise().sum();
+    }
+    Matrix* below = l > 0 ? &delta_[l - 1] : grad_input;
+    if (below) {
+      below->resize(layer.weight.cols(), delta_[l].cols());
+      multiply(layer.weight, true, delta_[l], false, *below);
     }
   }
 }

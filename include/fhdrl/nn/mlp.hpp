@@ -69,6 +69,9 @@ class BasicMlp {
   /// layer's grad_weight/grad_bias (overwritten, not accumulated); fills dLoss/dinput
   /// (input_size() x batch) when grad_input is not null.
   void backward(const Eigen::Ref<const Matrix>& grad_output, Matrix* grad_input = nullptr);
+  /// As backward(), but only dLoss/dinput (input_size() x batch) into grad_input: grad_weight and
+  /// grad_bias are left as they were, which saves a third of the backward pass's arithmetic.
+  void backward_input_only(const Eigen::Ref<const Matrix>& grad_output, Matrix& grad_input);
 
   /// Copies all parameters from a network of the same shape.
   void copy_parameters_from(const BasicMlp& source);
@@ -81,12 +84,13 @@ class BasicMlp {
 
  private:
   void allocate_buffers();
+  void backpropagate(const Eigen::Ref<const Matrix>& grad_output, Matrix* grad_input, bool parameter_gradients);
 
   std::vector<int> sizes_{0};
   std::vector<Layer> layers_;
   std::vector<Vector> single_;  // per-layer outputs of the single-sample forward
   Matrix batch_input_;
-  std::vector<Matrix> pre_;   // per-layer W x + b of the last batch
+  std::vector<Matrix> pre_;   // per-layer W x + b of the last batch, kept for LeakyRelu layers only
   std::vector<Matrix> post_;  // per-layer act(W x + b) of the last batch
   std::vector<Matrix> delta_;  // per-layer dLoss/d(W x + b) of the last backward
 };

@@ -1,0 +1,33 @@
+#pragma once
+// Float matrix products of the batched (training) path of Mlp, on the widest kernel this CPU runs.
+// Private to the nn module. The single-sample forward (inference, Td3Controller) never comes here:
+// its rounding is pinned by the TD3 trials of the committed paper benchmark.
+
+namespace fhdrl::detail {
+
+/// A column-major float block: element (r, c) at data[r + c * ld]; ld >= rows.
+struct ConstBlock {
+  const float* data;
+  int rows, cols, ld;
+};
+struct MutableBlock {
+  float* data;
+  int rows, cols, ld;
+};
+
+/// c = op(a) * op(b), op transposes when the flag says so; c must not overlap a or b and must
+/// already have the product's shape. Allocation: only what Eigen's blocking needs (none on the
+/// AVX2 kernel for the TD3 sizes).
+void sgemm(ConstBlock a, bool transpose_a, ConstBlock b, bool transpose_b, MutableBlock c);
+
+/// Which kernel sgemm runs on this CPU: "avx512f" (sgemm_avx512.cpp), "avx2+fma" (sgemm_avx2.cpp)
+/// or "portable" (the build's default flags). Chosen once, at the first call.
+const char* sgemm_kernel();
+
+/// The kernels themselves, for tests that compare them. One that this build or CPU lacks
+/// forwards to the next narrower one, so calling any of them is always safe.
+void sgemm_portable(ConstBlock a, bool transpose_a, ConstBlock b, bool transpose_b, MutableBlock c);
+void sgemm_avx2(ConstBlock a, bool transpose_a, ConstBlock b, bool transpose_b, MutableBlock c);
+void sgemm_avx512(ConstBlock a, bool transpose_a, ConstBlock b, bool transpose_b, MutableBlock c);
+
+}  // namespace fhdrl::detail
