@@ -1,18 +1,38 @@
 #include <fhdrl/core/error.hpp>
 #include <fhdrl/nn/adam.hpp>
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 
 namespace fhdrl {
 namespace {
 
+// Elements per pass: the four arrays' chunks (16 KiB each) stay in L1 between the three
+// expressions, so the update streams each array from memory once instead of up to three times.
+constexpr Eigen::Index kChunk = 4096;
+
+// The same three expressions as the textbook form, on one chunk at a time: every element sees the
+// same operations in the same order, so the result does not depend on the chunking.
+void adam_update(float* param, const float* grad, float* m, float* v, Eigen::Index size, float beta1, float beta2,
+                 float step_size, float eps_hat) {
+  using Array = Eigen::Map<Eigen::ArrayXf>;
+  using ConstArray = Eigen::Map<const Eigen::ArrayXf>;
+  for (Eigen::Index begin = 0; begin < size; begin += kChunk) {
+    const Eigen::Index n = std::min(kChunk, size - begin);
+    const ConstArray g(grad + begin, n);
+    Array mc(m + begin, n), vc(v + begin, n), p(param + begin, n);
+    mc = beta1 * mc + (1.0f - beta1) * g;
+    vc = beta2 * vc + (1.0f - beta2) * g.square();
+    p -= step_size * mc / (vc.sqrt() + eps_hat);
+  }
+}
+
 template <typename Param, typename Moment>
 void adam_update(Param& param, const Param& grad, Moment& m, Moment& v, float beta1, float beta2, float step_size,
                  float eps_hat) {
-  m = beta1 * m + (1.0f - beta1) * grad;
-  v = beta2 * v + (1.0f - beta2) * grad.cwiseProduct(grad);
-  param.array() -= step_size * m.array() / (v.array().sqrt() + eps_hat);
+  assert(grad.size() == param.size() && m.size() == param.size() && v.size() == param.size());
+  adam_update(param.data(), grad.data(), m.data(), v.data(), param.size(), beta1, beta2, step_size, eps_hat);
 }
 
 }  // namespace
