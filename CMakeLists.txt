@@ -62,7 +62,7 @@ if(FHDRL_LEARNER_SIMD)
   endif()
   if(FHDRL_COMPILER_TAKES_AVX512)
     set_source_files_properties(${PROJECT_SOURCE_DIR}/src/nn/sgemm_avx512.cpp PROPERTIES COMPILE_OPTIONS
-                                "-mavx512f;-mfma;-Wno-maybe-uninitialized")  # GCC 12 false positive in avx512fintrin.h
+                                "-mavx512f;-mfma;-Wno-uninitialized;-Wno-maybe-uninitialized")  # avx512fintrin.h self-initialises on purpose
     target_compile_definitions(fhdrl_nn PRIVATE FHDRL_HAVE_AVX512_KERNEL)
   endif()
   if(NOT FHDRL_COMPILER_TAKES_AVX2 AND NOT FHDRL_COMPILER_TAKES_AVX512)

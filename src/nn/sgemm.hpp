@@ -24,10 +24,15 @@ void sgemm(ConstBlock a, bool transpose_a, ConstBlock b, bool transpose_b, Mutab
 /// or "portable" (the build's default flags). Chosen once, at the first call.
 const char* sgemm_kernel();
 
-/// The kernels themselves, for tests that compare them. One that this build or CPU lacks
-/// forwards to the next narrower one, so calling any of them is always safe.
+/// The kernels one by one, for tests that compare them. One that this build leaves out or this
+/// CPU cannot run forwards to the next narrower one, so calling any of them is always safe.
 void sgemm_portable(ConstBlock a, bool transpose_a, ConstBlock b, bool transpose_b, MutableBlock c);
 void sgemm_avx2(ConstBlock a, bool transpose_a, ConstBlock b, bool transpose_b, MutableBlock c);
 void sgemm_avx512(ConstBlock a, bool transpose_a, ConstBlock b, bool transpose_b, MutableBlock c);
+
+/// The raw kernels of sgemm_avx2.cpp / sgemm_avx512.cpp (only in builds that define
+/// FHDRL_HAVE_AVX2_KERNEL / FHDRL_HAVE_AVX512_KERNEL): they assume the CPU has the instructions.
+void sgemm_avx2_unchecked(ConstBlock a, bool transpose_a, ConstBlock b, bool transpose_b, MutableBlock c);
+void sgemm_avx512_unchecked(ConstBlock a, bool transpose_a, ConstBlock b, bool transpose_b, MutableBlock c);
 
 }  // namespace fhdrl::detail

@@ -25,7 +25,7 @@ namespace fhdrl::detail {
 namespace eigen = ::fhdrl_eigen_avx512;
 #include "nn/sgemm_eigen.inl"
 
-void sgemm_avx512(ConstBlock a, bool transpose_a, ConstBlock b, bool transpose_b, MutableBlock c) {
+void sgemm_avx512_unchecked(ConstBlock a, bool transpose_a, ConstBlock b, bool transpose_b, MutableBlock c) {
   eigen_sgemm(a, transpose_a, b, transpose_b, c);
 }
 
