@@ -16,8 +16,9 @@ struct MutableBlock {
 };
 
 /// c = op(a) * op(b), op transposes when the flag says so; c must not overlap a or b and must
-/// already have the product's shape. Allocation: only what Eigen's blocking needs (none on the
-/// AVX2 kernel for the TD3 sizes).
+/// already have the product's shape. Allocation: Eigen's packing buffers, on the stack up to
+/// 128 KiB each and on the heap beyond (the TD3 hidden layers' products need the heap), as the
+/// Eigen products did before these kernels existed.
 void sgemm(ConstBlock a, bool transpose_a, ConstBlock b, bool transpose_b, MutableBlock c);
 
 /// Which kernel sgemm runs on this CPU: "avx512f" (sgemm_avx512.cpp), "avx2+fma" (sgemm_avx2.cpp)
