@@ -18,7 +18,7 @@ namespace fhdrl {
 /// Hyperparameters. Defaults follow the FH-DRL paper's table where a 2-core CPU allows it:
 ///  - obs 364 = 360 beams / 3.5 m + goal distance + goal angle / pi + previous (v, omega); act 2.
 ///  - actor 6 hidden layers, critic 3 (paper), all 256 wide (the paper gives no widths). One update
-///    at batch 128 costs ~8 ms of one CPU core on the AVX-512 training kernel, ~30 ms on the
+///    at batch 128 costs ~9 ms of one CPU core on the AVX-512 training kernel, ~30 ms on the
 ///    portable one (BM_Td3Update/128, docs/design/performance.md), so wider nets stay expensive.
 ///  - batch 256 instead of 512: half the update cost; TD3's reference code uses 256.
 ///  - replay capacity 2e5 instead of 1e6: 1e6 transitions of 364-float (s, s') take ~2.9 GB; 2e5 ~0.6 GB.
