@@ -86,7 +86,14 @@ ExploreSession::ExploreSession(const OccupancyGrid& truth, const ExplorationConf
   std::unique_lock<std::mutex> lock(mutex_);
   trial_turn_ = true;
   thread_ = std::thread([this] { run_trial(); });
-  wait_for_pause(lock);
+  try {
+    wait_for_pause(lock);
+  } catch (...) {
+    // A constructor that throws runs no destructor: the finished thread must be joined here.
+    lock.unlock();
+    thread_.join();
+    throw;
+  }
 }
 
 ExploreSession::~ExploreSession() {
