@@ -38,33 +38,33 @@ std::optional<Cell> seed_cell(const Costmap& costmap, const Vec2& start, double 
 
 }  // namespace
 
+// What both searches start with: the traversable grid of `costmap` and the seed cell near `start`.
+std::optional<Cell> PathDistanceField::prepare(const Costmap& costmap, const Vec2& start, double start_search_radius_m,
+                                               double& seed_dist) {
+  geometry_ = costmap.geometry;
+  mark_traversable(costmap);
+  seed_dist = 0.0;
+  if (geometry_.size() == 0) return std::nullopt;
+  return seed_cell(costmap, start, start_search_radius_m, seed_dist);
+}
+
 std::optional<Cell> PathDistanceField::compute(const Costmap& costmap, const Vec2& start,
                                                double start_search_radius_m) {
-  geometry_ = costmap.geometry;
-  const GridGeometry& g = geometry_;
-  mark_traversable(costmap);
-  if (g.size() == 0) return std::nullopt;
   double seed_dist = 0.0;
-  const std::optional<Cell> seed = seed_cell(costmap, start, start_search_radius_m, seed_dist);
-  if (!seed) return std::nullopt;
-  settle_by_buckets(padded(*seed), seed_dist, nullptr);
+  const std::optional<Cell> seed = prepare(costmap, start, start_search_radius_m, seed_dist);
+  if (seed) settle_by_buckets(padded(*seed), seed_dist, nullptr);
   return seed;
 }
 
 std::optional<Cell> PathDistanceField::compute_until(const Costmap& costmap, const Vec2& start,
                                                      const std::vector<Cell>& targets, double start_search_radius_m) {
-  geometry_ = costmap.geometry;
-  const GridGeometry& g = geometry_;
-  mark_traversable(costmap);
-  if (g.size() == 0) return std::nullopt;
   double seed_dist = 0.0;
-  const std::optional<Cell> seed = seed_cell(costmap, start, start_search_radius_m, seed_dist);
+  const std::optional<Cell> seed = prepare(costmap, start, start_search_radius_m, seed_dist);
   if (!seed) return std::nullopt;
   pending_.clear();
   for (const Cell& t : targets)
-    if (g.contains(t) && Costmap::traversable(costmap.at(t))) pending_.push_back(padded(t));
-  if (pending_.empty()) return seed;
-  settle_by_buckets(padded(*seed), seed_dist, &pending_);
+    if (geometry_.contains(t) && Costmap::traversable(costmap.at(t))) pending_.push_back(padded(t));
+  if (!pending_.empty()) settle_by_buckets(padded(*seed), seed_dist, &pending_);
   return seed;
 }
 

@@ -47,6 +47,8 @@ class PathDistanceField {
   static constexpr std::uint8_t kBlocked = 0, kOpen = 1, kLabelled = 2, kExpanded = 3;
 
   std::size_t padded(Cell c) const { return (static_cast<std::size_t>(c.y) + 1) * padded_width_ + c.x + 1; }
+  std::optional<Cell> prepare(const Costmap& costmap, const Vec2& start, double start_search_radius_m,
+                              double& seed_dist);
   void mark_traversable(const Costmap& costmap);
   void settle_by_buckets(std::size_t seed, double seed_dist, std::vector<std::size_t>* pending);
   bool all_settled(std::vector<std::size_t>& pending, std::size_t done_bucket) const;
