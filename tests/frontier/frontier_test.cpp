@@ -381,8 +381,11 @@ TEST(PathDistanceField, EqualsAHeapDijkstraBitForBit) {
     for (int k = 0; k < 4; ++k)
       targets.push_back({static_cast<int>(rng.uniform_int(w)), static_cast<int>(rng.uniform_int(h))});
     pd.compute_until(cm, cm.geometry.center(s), targets, 3 * res);
-    for (const Cell& t : targets)
-      if (Costmap::traversable(cm.at(t))) EXPECT_EQ(pd.at(t), want[cm.geometry.index(t)]) << trial;
+    for (const Cell& t : targets) {
+      if (Costmap::traversable(cm.at(t))) {
+        EXPECT_EQ(pd.at(t), want[cm.geometry.index(t)]) << trial;
+      }
+    }
   }
 }
 
