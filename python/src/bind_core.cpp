@@ -111,9 +111,7 @@ void bind_grids(nb::module_& m) {
       .def_ro("range_min", &LaserScan::range_min)
       .def_ro("range_max", &LaserScan::range_max)
       .def_prop_ro("ranges", [](const LaserScan& s) {
-        auto* copy = new std::vector<float>(s.ranges);
-        nb::capsule owner(copy, [](void* p) noexcept { delete static_cast<std::vector<float>*>(p); });
-        return nb::ndarray<nb::numpy, float, nb::ndim<1>>(copy->data(), {copy->size()}, owner);
+        return owned_array<float, nb::ndim<1>>(s.ranges, {s.ranges.size()});
       }, nb::rv_policy::move, "Ranges in metres as a float32 array (a copy: the simulator reuses its buffer).");
 }
 

@@ -21,14 +21,13 @@ namespace {
 
 // An (n, 2) float64 array of map-frame points, metres (a copy).
 nb::ndarray<nb::numpy, double, nb::ndim<2>> points_array(const std::vector<Vec2>& points) {
-  auto* copy = new std::vector<double>();
-  copy->reserve(2 * points.size());
+  std::vector<double> xy;
+  xy.reserve(2 * points.size());
   for (const Vec2& p : points) {
-    copy->push_back(p.x());
-    copy->push_back(p.y());
+    xy.push_back(p.x());
+    xy.push_back(p.y());
   }
-  nb::capsule owner(copy, [](void* p) noexcept { delete static_cast<std::vector<double>*>(p); });
-  return nb::ndarray<nb::numpy, double, nb::ndim<2>>(copy->data(), {points.size(), 2}, owner);
+  return owned_array<double, nb::ndim<2>>(std::move(xy), {points.size(), 2});
 }
 
 ExplorationConfig load_config(const std::optional<std::string>& path, const std::optional<std::string>& overrides_yaml) {

@@ -25,10 +25,8 @@ void bind_explore_env(nb::module_& m) {
       .def_prop_ro("finished", &ExploreSession::finished)
       .def_prop_ro("candidates", &ExploreSession::candidates)
       .def("features", [](const ExploreSession& s) {
-        auto* copy = new std::vector<float>(s.features());
-        nb::capsule owner(copy, [](void* p) noexcept { delete static_cast<std::vector<float>*>(p); });
-        return nb::ndarray<nb::numpy, float, nb::ndim<2>>(
-            copy->data(), {static_cast<std::size_t>(s.candidates()), static_cast<std::size_t>(kExploreFeatures)}, owner);
+        return owned_array<float, nb::ndim<2>>(
+            s.features(), {static_cast<std::size_t>(s.candidates()), static_cast<std::size_t>(kExploreFeatures)});
       }, "(K, 6) float32 features of the pending decision (zeros once finished).")
       .def_prop_ro("trial", &ExploreSession::trial, nb::rv_policy::reference_internal)
       .def_prop_ro("explored_m2", &ExploreSession::explored_m2, "Square metres of the explorable area known now.");

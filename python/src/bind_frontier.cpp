@@ -27,14 +27,13 @@ std::optional<std::tuple<double, double>> optional_point(const std::optional<Vec
 
 // The cells of a frontier as an (n, 2) int32 array of (x, y), a copy.
 nb::ndarray<nb::numpy, std::int32_t, nb::ndim<2>> cells_array(const Frontier& f) {
-  auto* copy = new std::vector<std::int32_t>();
-  copy->reserve(2 * f.cells.size());
+  std::vector<std::int32_t> xy;
+  xy.reserve(2 * f.cells.size());
   for (const Cell& c : f.cells) {
-    copy->push_back(c.x);
-    copy->push_back(c.y);
+    xy.push_back(c.x);
+    xy.push_back(c.y);
   }
-  nb::capsule owner(copy, [](void* p) noexcept { delete static_cast<std::vector<std::int32_t>*>(p); });
-  return nb::ndarray<nb::numpy, std::int32_t, nb::ndim<2>>(copy->data(), {f.cells.size(), 2}, owner);
+  return owned_array<std::int32_t, nb::ndim<2>>(std::move(xy), {f.cells.size(), 2});
 }
 
 /// One detection and selection from a pose: what fhdrl_frontiers prints.

@@ -32,9 +32,7 @@ using FloatArray = nb::ndarray<nb::numpy, float, nb::ndim<1>>;
 using ActionArray = nb::ndarray<const float, nb::ndim<1>, nb::c_contig>;
 
 FloatArray float_copy(const float* data, std::size_t n) {
-  auto* copy = new std::vector<float>(data, data + n);
-  nb::capsule owner(copy, [](void* p) noexcept { delete static_cast<std::vector<float>*>(p); });
-  return FloatArray(copy->data(), {n}, owner);
+  return owned_array<float, nb::ndim<1>>(std::vector<float>(data, data + n), {n});
 }
 
 // The actor of a weights file: forward passes from numpy.

@@ -13,9 +13,7 @@ namespace fhdrl::python {
 namespace {
 
 nb::ndarray<nb::numpy, float, nb::ndim<1>> ranges_copy(const LaserScan& scan) {
-  auto* copy = new std::vector<float>(scan.ranges);
-  nb::capsule owner(copy, [](void* p) noexcept { delete static_cast<std::vector<float>*>(p); });
-  return nb::ndarray<nb::numpy, float, nb::ndim<1>>(copy->data(), {copy->size()}, owner);
+  return owned_array<float, nb::ndim<1>>(scan.ranges, {scan.ranges.size()});
 }
 
 }  // namespace

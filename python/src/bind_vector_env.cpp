@@ -7,28 +7,17 @@
 #include <nanobind/stl/tuple.h>
 #include <nanobind/stl/vector.h>
 
-#include <array>
-
 namespace fhdrl::python {
 
 namespace {
 
-template <typename T, typename Shape>
-nb::ndarray<nb::numpy, T> array_copy(const std::vector<T>& values, Shape shape) {
-  auto* copy = new std::vector<T>(values);
-  nb::capsule owner(copy, [](void* p) noexcept { delete static_cast<std::vector<T>*>(p); });
-  return nb::ndarray<nb::numpy, T>(copy->data(), shape.size(), shape.begin(), owner);
-}
-
 nb::ndarray<nb::numpy, float> observations(const LocalNavVector& v) {
-  const std::array<std::size_t, 2> shape{static_cast<std::size_t>(v.size()), static_cast<std::size_t>(v.obs_dim())};
-  return array_copy(v.obs(), shape);
+  return owned_array<float>(v.obs(), {static_cast<std::size_t>(v.size()), static_cast<std::size_t>(v.obs_dim())});
 }
 
 template <typename T>
 nb::ndarray<nb::numpy, T> per_env(const std::vector<T>& values) {
-  const std::array<std::size_t, 1> shape{values.size()};
-  return array_copy(values, shape);
+  return owned_array<T>(values, {values.size()});
 }
 
 }  // namespace
@@ -56,8 +45,8 @@ void bind_vector_env(nb::module_& m) {
                nb::gil_scoped_release release;
                v.step(actions.data());
              }
-             std::vector<std::uint8_t> term = v.terminated(), trunc = v.truncated();
-             return std::make_tuple(observations(v), per_env(v.rewards()), per_env(term), per_env(trunc), v.outcomes());
+             return std::make_tuple(observations(v), per_env(v.rewards()), per_env(v.terminated()),
+                                    per_env(v.truncated()), v.outcomes());
            },
            nb::arg("actions"),
            "(obs, rewards, terminated, truncated, outcomes); an env whose episode ended restarts at its next step "

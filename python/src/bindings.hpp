@@ -1,12 +1,17 @@
 #pragma once
 // The pieces of the fhdrl._core extension: one function per C++ module binds its types.
 #include <nanobind/nanobind.h>
+#include <nanobind/ndarray.h>
 
 #include <fhdrl/core/error.hpp>
 #include <fhdrl/core/types.hpp>
 
+#include <cstddef>
 #include <cstdio>
+#include <initializer_list>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace fhdrl::python {
 
@@ -21,6 +26,14 @@ void bind_learning(nb::module_& m);
 void bind_vector_env(nb::module_& m);
 void bind_explore_env(nb::module_& m);
 void bind_benchmark(nb::module_& m);
+
+/// A numpy array that owns `values` (moved into it): for results the C++ side does not keep.
+template <typename T, typename... Extra>
+nb::ndarray<nb::numpy, T, Extra...> owned_array(std::vector<T> values, std::initializer_list<std::size_t> shape) {
+  auto* owned = new std::vector<T>(std::move(values));
+  nb::capsule owner(owned, [](void* p) noexcept { delete static_cast<std::vector<T>*>(p); });
+  return nb::ndarray<nb::numpy, T, Extra...>(owned->data(), shape, owner);
+}
 
 /// Writes `yaml_text` to a private temporary file, calls `load(path)` and removes the file; a
 /// FileError about the temporary file is rethrown naming `label` instead (e.g. "overrides").
