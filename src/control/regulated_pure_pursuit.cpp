@@ -96,6 +96,16 @@ Twist RegulatedPurePursuit::rotate_to_heading(double heading_error, const Twist&
   return {std::clamp(0.0, now.v - dv, now.v + dv), std::clamp(w_target, now.omega - dw, now.omega + dw)};
 }
 
+Twist RegulatedPurePursuit::align_with_carrot(double heading_error, const Twist& now, double dt) const {
+  const double dv = config_.max_linear_accel * dt;
+  const double dw = config_.max_angular_accel * dt;
+  // Brakes to end the turn facing the carrot.
+  const double w_target = std::copysign(
+      std::min(config_.rotate_to_heading_angular_vel, std::sqrt(2.0 * config_.max_angular_accel * std::abs(heading_error))),
+      heading_error);
+  return {std::clamp(0.0, now.v - dv, now.v + dv), std::clamp(w_target, now.omega - dw, now.omega + dw)};
+}
+
 double RegulatedPurePursuit::regulated_speed(double curvature, const PathProjection& proj, const ControlInput& in) const {
   const double v_max = config_.max_linear_vel;
   double regulated = v_max;
@@ -183,6 +193,15 @@ ControlOutput RegulatedPurePursuit::compute(const ControlInput& in) {
   cmd.v = std::clamp(cmd.v, -config_.max_linear_vel, config_.max_linear_vel);
   cmd.omega = std::clamp(cmd.omega, -config_.max_angular_vel, config_.max_angular_vel);
   if (motion_blocked(in, cmd, std::sqrt(carrot_dist2))) {
+    // Below the spin threshold the robot would otherwise stay put for good: its first, barely
+    // curved step off a standstill runs along the old heading into what it faces, and being still it
+    // never gets a better heading. Turning to face the carrot sweeps nothing and takes the arc off the
+    // obstacle; only a robot that already faces the carrot is truly blocked.
+    if (!rotating_ && std::abs(heading_error) > kAlignedHeading) {
+      out.command = align_with_carrot(heading_error, in.velocity, in.dt);
+      out.status = ControlOutput::Status::Running;
+      return out;
+    }
     out.status = ControlOutput::Status::Blocked;  // an emergency stop, not rate-limited
     return out;
   }

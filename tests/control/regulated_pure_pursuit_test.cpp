@@ -92,6 +92,29 @@ TEST(RegulatedPurePursuit, PathIntoWallIsBlockedBeforeContact) {
   EXPECT_GT(r.pose.x, 1.3);                // it did drive up towards the wall first
 }
 
+// Scenario I, seed 7, before the fix: the robot stood 0.30 m from a wall, its heading 0.7 rad off the
+// path toward the wall (below the 0.785 rad spin threshold). Its first step off a standstill barely
+// curves, so it ran into the wall's band within the check's horizon: Blocked, and being still it
+// never turned, until every goal was given up at 44 % explored.
+TEST(RegulatedPurePursuit, BlockedWhileFacingOffPathTurnsTowardTheCarrotInstead) {
+  const Costmap cm = inflate_for_test(straight_corridor());  // top wall's cells start at y = 1.15
+  RegulatedPurePursuit rpp;
+  const double y = 1.15 - 0.23;
+  rpp.set_path({Vec2(0.6, y), Vec2(3.5, y)});
+  ControlInput in;
+  in.pose = Pose2{0.6, y, 0.7};
+  in.costmap = &cm;
+  const ControlOutput first = rpp.compute(in);
+  EXPECT_FALSE(rpp.last_rotated_to_heading());  // 0.7 rad: below the spin threshold
+  EXPECT_EQ(first.status, ControlOutput::Status::Running);
+  EXPECT_EQ(first.command.v, 0.0);
+  EXPECT_LT(first.command.omega, 0.0);  // away from the wall, toward the path's bearing
+  const test::DriveResult r = drive(rpp, cm, Pose2{0.6, y, 0.7}, 40.0);
+  EXPECT_EQ(r.last_status, ControlOutput::Status::GoalReached);
+  EXPECT_EQ(r.blocked_steps, 0);
+  EXPECT_GE(r.min_clearance, 0.21);
+}
+
 LaserScan scan_with_hit(double angle, float range) {
   LaserScan scan;
   scan.angle_min = -M_PI;

@@ -11,6 +11,8 @@ namespace fhdrl {
 
 /// The largest goal tolerance a controller accepts, metres: beyond it "reached" stops meaning it.
 inline constexpr double kMaxGoalTolerance = 2.0;
+/// rad: a robot whose heading is this close to the carrot's bearing faces it (see compute()).
+inline constexpr double kAlignedHeading = 0.05;
 
 struct RppConfig {
   double max_linear_vel = 0.26;        ///< m/s (waffle_pi)
@@ -59,9 +61,11 @@ class RegulatedPurePursuit final : public Controller {
   void set_path(const Path& path) override;
   /// One control step (robot-frame command, m/s and rad/s). Throws ParameterError if in.dt <= 0.
   /// GoalReached (zero command) within goal_tolerance of the last point; Blocked (zero command, not
-  /// rate-limited: an emergency stop) when there is no path, when the command's forward simulation on
-  /// the costmap collides, or when the scan shows an obstacle in the corridor ahead. Turning in place is
-  /// never blocked: the disc footprint sweeps nothing new. Acceleration limits are taken from in.velocity.
+  /// rate-limited: an emergency stop) when there is no path, or when the command's forward simulation on
+  /// the costmap collides or the scan shows an obstacle in the corridor ahead while the robot already
+  /// faces the carrot (within kAlignedHeading); facing elsewhere, a blocked command becomes a turn in
+  /// place toward the carrot (Running). Turning in place is never blocked: the disc footprint sweeps
+  /// nothing new. Acceleration limits are taken from in.velocity.
   ControlOutput compute(const ControlInput& in) override;
   /// Forgets the path and the progress along it.
   void reset() override;
@@ -78,6 +82,8 @@ class RegulatedPurePursuit final : public Controller {
   double cost_regulated_speed(const Costmap& costmap, const Vec2& p, double speed) const;
   /// The in-place turn toward the carrot, rate-limited from `now` over dt seconds.
   Twist rotate_to_heading(double heading_error, const Twist& now, double dt) const;
+  /// The in-place turn that ends facing the carrot: what a blocked robot does before it calls itself blocked.
+  Twist align_with_carrot(double heading_error, const Twist& now, double dt) const;
   /// The path-following speed (m/s) before rate limits: curvature, cost and approach regulated.
   double regulated_speed(double curvature, const PathProjection& proj, const ControlInput& in) const;
   /// Whether `cmd` would hit the costmap's obstacles or the scan's returns (emergency stop).
