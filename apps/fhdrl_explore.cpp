@@ -57,6 +57,10 @@ fhdrl::TrajectoryFigure figure_of(const fhdrl::ExplorationTrial& trial, bool liv
   f.goals = &trial.result().goal_points;
   f.blacklisted = &trial.result().blacklist_points;
   for (const fhdrl::CollisionEvent& e : trial.result().collision_events) f.collisions.push_back(e.pose.position());
+  for (const fhdrl::RecoveryEvent& e : trial.result().recovery_events) f.stalls.push_back(e.robot);
+  for (const fhdrl::RemainingFrontier& r : trial.result().remaining_frontiers)
+    if (r.fate != fhdrl::FrontierFate::BelowMinimumSize && r.fate != fhdrl::FrontierFate::WallInterior)
+      f.frontiers_left.push_back(r.centroid);
   f.robot = trial.pose();
   if (live) {
     f.plan = &trial.plan();
@@ -67,6 +71,9 @@ fhdrl::TrajectoryFigure figure_of(const fhdrl::ExplorationTrial& trial, bool liv
   caption.precision(1);
   caption << std::fixed << "t " << trial.time() << " s   " << trial.exploration_rate()
           << " % explored";
+  if (trial.finished())
+    caption << "   " << fhdrl::to_string(trial.result().end_reason)
+            << (trial.result().completed ? " (completed)" : " (not completed)");
   f.caption = caption.str();
   return f;
 }
@@ -81,7 +88,11 @@ const char* kDescription =
     "unknown area the lidar would see, discounted by path), tour (the first stop of an open tour through\n"
     "every viewpoint worth a visit).\n\n"
     "Example:\n  fhdrl_explore --map data/maps/scenario3.yaml --selector nf --seed 2 --out out/nf_s3\n"
-    "writes out/nf_s3/summary.json (metrics and every collision), timeline.csv and trajectory.png.\n\n"
+    "writes out/nf_s3/summary.json (metrics and every collision), timeline.csv and trajectory.png.\n"
+    "A run is completed when no frontier it could reach is left on its own map and the ground truth\n"
+    "agrees (loop.completion_min_rate of the explorable area known free); summary.json's why_it_ended\n"
+    "lists every frontier left with its fate, the goals given up and where the robot stalled, and\n"
+    "trajectory.png marks them (squares: frontiers left, triangles: stalls, crosses: given up).\n\n"
     "Controllers: classical (A* + Regulated Pure Pursuit) or td3 (the trained policy; its goal mode\n"
     "carrot|frontier, safety filter and shield are in the td3_controller section of --config, see\n"
     "configs/default.yaml). A flag overrides the --config file only when it is given.";
@@ -92,6 +103,7 @@ struct Options {
   std::uint64_t seed = 1;
   std::optional<double> time_limit;
   std::optional<int> dynamic_obstacles;
+  bool return_home = false;
 };
 
 void add_options(CLI::App& app, Options& o) {
@@ -105,6 +117,9 @@ void add_options(CLI::App& app, Options& o) {
   app.add_option("--config", o.config_path, "YAML overriding defaults (see configs/default.yaml)");
   app.add_option("--time-limit", o.time_limit, "simulated seconds before giving up [default 10800]");
   app.add_option("--dynamic-obstacles", o.dynamic_obstacles, "number of moving obstacles [default 0]");
+  app.add_flag("--return-home", o.return_home,
+               "after exploring, drive back to the start pose (loop.return_to_start); its time and distance "
+               "are reported apart, in summary.json's return_home");
   app.add_option("--mapper", o.mapper, "mapping backend: logodds or octomap [default logodds]");
   app.add_option("--out", o.out_dir, "directory for summary.json, timeline.csv, trajectory.png");
   app.add_option("--video", o.video_path, "write the run as a video (.mp4 or .avi)");
@@ -118,6 +133,7 @@ fhdrl::ExplorationConfig config_of(const Options& o) {
   if (o.time_limit) config.loop.time_limit_s = *o.time_limit;
   if (o.dynamic_obstacles) config.sim.obstacles.count = *o.dynamic_obstacles;
   if (o.mapper) config.mapper = *o.mapper;
+  if (o.return_home) config.loop.return_to_start = true;
   fhdrl::make_selector(config.selector, config.heuristic);  // names a bad selector before any work
   config.validate();
   return config;

@@ -169,5 +169,7 @@ loop:
   max_strikes: 2               # give-ups per goal; earlier ones are retried before the run ends
   termination_confirm_s: 3.0
   time_limit_s: 10800.0
+  completion_min_rate: 95.0    # % of the explorable area known free for "completed" (ground-truth check)
+  return_to_start: false       # drive back to the start pose after exploring (--return-home)
   timeline_period_s: 1.0       # s between timeline rows
   trajectory_spacing_m: 0.05   # m between trajectory points

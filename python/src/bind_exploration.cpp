@@ -82,7 +82,20 @@ void bind_result(nb::module_& m) {
         std::vector<std::tuple<double, double, double>> rows;
         for (const auto& s : r.timeline) rows.emplace_back(s.t_s, s.distance_m, s.exploration_rate);
         return rows;
-      }, "[(t_s, distance_m, exploration_rate)] at 1 Hz.");
+      }, "[(t_s, distance_m, exploration_rate)] at 1 Hz.")
+      .def_ro("end_explanation", &TrialResult::end_explanation,
+              "Why it ended, and the ground-truth check of `completed`, in one sentence.")
+      .def_prop_ro("remaining_frontiers", [](const TrialResult& r) {
+        std::vector<std::tuple<double, double, double, int, std::string>> rows;
+        for (const RemainingFrontier& f : r.remaining_frontiers)
+          rows.emplace_back(f.centroid.x(), f.centroid.y(), f.length_m, f.cells, to_string(f.fate));
+        return rows;
+      }, "[(x, y, length_m, cells, fate)]: every frontier on the final map and why it was left (fate as in "
+         "summary.json's why_it_ended).")
+      .def_prop_ro("return_home", [](const TrialResult& r) {
+        return std::make_tuple(r.return_home.attempted, r.return_home.reached, r.return_home.time_s,
+                               r.return_home.distance_m);
+      }, "(attempted, reached, time_s, distance_m) of the drive back to the start (loop.return_to_start).");
 }
 
 std::string trial_summary(const ExplorationTrial& trial, const std::string& map, std::uint64_t seed, const Pose2& start,

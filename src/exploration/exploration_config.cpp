@@ -33,6 +33,8 @@ void LoopConfig::validate() const {
   require(max_recoveries >= 0, "loop.max_recoveries", ">= 0", max_recoveries);
   non_negative(termination_confirm_s, "loop.termination_confirm_s");
   positive(time_limit_s, "loop.time_limit_s");
+  require(completion_min_rate >= 0.0 && completion_min_rate <= 100.0, "loop.completion_min_rate",
+          "in [0, 100] percent", completion_min_rate);
   positive(timeline_period_s, "loop.timeline_period_s");
   non_negative(trajectory_spacing_m, "loop.trajectory_spacing_m");
 }
@@ -270,6 +272,8 @@ void add_loop_fields(FieldTable& t, LoopConfig& l) {
   t.add("loop", "max_strikes", l.max_strikes);
   t.add("loop", "termination_confirm_s", l.termination_confirm_s);
   t.add("loop", "time_limit_s", l.time_limit_s);
+  t.add("loop", "completion_min_rate", l.completion_min_rate);
+  t.add("loop", "return_to_start", l.return_to_start);
   t.add("loop", "timeline_period_s", l.timeline_period_s);
   t.add("loop", "trajectory_spacing_m", l.trajectory_spacing_m);
 }

@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <sstream>
 
 namespace fhdrl {
 namespace {
@@ -38,7 +39,7 @@ struct ExplorationTrial::Impl {
     double last_progress = 0.0;    // s
     int recoveries = 0;
   };
-  enum class Mode { Idle, Following, Recovering };
+  enum class Mode { Idle, Following, Recovering, Facing };
 
   OccupancyGrid truth;
   ExplorationConfig config;
@@ -84,9 +85,13 @@ struct ExplorationTrial::Impl {
     Vec2 point;
     int strikes = 1;
     bool active = true;
+    FrontierFate reason = FrontierFate::GivenUpStalled;  // of the last give-up
   };
   std::vector<BlacklistEntry> blacklist;
   std::vector<std::pair<Vec2, double>> preempted;  // goal points left for a better one, and when
+  Pose2 home;                     // the start pose, where return_to_start drives back to
+  bool returning = false;         // exploration has ended; driving back to the start pose
+  EndReason exploration_end = EndReason::Running;
 
   Impl(const OccupancyGrid& ground_truth, const ExplorationConfig& cfg, const Pose2& start, std::uint64_t seed,
        std::unique_ptr<Controller> ctrl, std::unique_ptr<FrontierSelector> chooser)
@@ -101,7 +106,8 @@ struct ExplorationTrial::Impl {
         planner(config.planner),
         controller(ctrl ? std::move(ctrl) : std::make_unique<RegulatedPurePursuit>(config.controller)),
         recovery(make_default_recovery()),
-        area(truth, start, config.inflation) {
+        area(truth, start, config.inflation),
+        home(start) {
     steps_per_tick = static_cast<int>(std::lround(config.sim.physics_hz / config.loop.control_hz));
     dt = 1.0 / config.loop.control_hz;
     result.explorable_area_m2 = area.area_m2();
@@ -176,29 +182,167 @@ struct ExplorationTrial::Impl {
     }
   }
 
-  void finish(bool completed, EndReason reason) {
-    done = true;
-    command = {};
-    result.completed = completed;
+  // Exploration is over: records its metrics and why it ended, then either drives home or stops.
+  void end_exploration(EndReason reason) {
+    exploration_end = reason;
     result.end_reason = reason;
     result.time_s = sim.time();
     result.distance_m = sim.distance_travelled();
     result.exploration_rate = area.tracked_rate();
+    const bool no_reachable_left = reason == EndReason::NoFrontiers || reason == EndReason::UnreachableFrontiers;
+    result.completed = no_reachable_left && result.exploration_rate >= config.loop.completion_min_rate;
+    record_remaining_frontiers();
+    result.end_explanation = explain_end();
+    if (config.loop.return_to_start && reason != EndReason::TimeLimit) {
+      start_return();
+      return;
+    }
+    stop();
+  }
+
+  // The end of the run, after exploration (and the return, if any).
+  void stop() {
+    done = true;
+    command = {};
     result.collisions = sim.collisions();
-    if (result.timeline.empty() || result.timeline.back().t_s < result.time_s)
-      result.timeline.push_back({result.time_s, result.distance_m, result.exploration_rate});
+    if (result.return_home.attempted) {
+      result.return_home.time_s = sim.time() - result.time_s;
+      result.return_home.distance_m = sim.distance_travelled() - result.distance_m;
+    }
+    if (result.timeline.empty() || result.timeline.back().t_s < sim.time())
+      result.timeline.push_back({sim.time(), sim.distance_travelled(), area.tracked_rate()});
     result.trajectory.push_back(sim.pose().position());
   }
 
-  void give_up_goal() {
+  void start_return() {
+    returning = true;
+    result.return_home.attempted = true;
+    if (goal) drop_goal();
+    force_select = false;
+    goal = Goal{home.position(), 0.0, sim.time(), kInf, sim.time(), 0};
+    make_plan(sim.time());
+  }
+
+  void end_return(bool reached) {
+    result.return_home.reached = reached;
+    stop();
+  }
+
+  // Every frontier on the final map, with why it was left: a fresh detection (the last one may be
+  // a few seconds old), the clusters the detector's filters drop, and — in a world with moving
+  // obstacles — whether clearing what they left behind would open a path.
+  void record_remaining_frontiers() {
+    refresh_costmap();
+    frontiers = detector.detect(mapper->grid(), costmap, sim.pose());
+    std::vector<RemainingFrontier>& out = result.remaining_frontiers;
+    out.clear();
+    for (const Frontier& f : frontiers) {
+      FrontierFate fate = f.reachable() ? FrontierFate::NotChosen : FrontierFate::NoPath;
+      for (const BlacklistEntry& b : blacklist)
+        if (b.active && near(b, f)) fate = b.reason;
+      out.push_back({f.centroid, f.goal, f.length_m, static_cast<int>(f.cells.size()), fate});
+    }
+    if (config.sim.obstacles.count > 0) mark_blocked_by_moving_obstacles(out);
+
+    FrontierConfig unfiltered = config.frontier;
+    unfiltered.min_size_m = 0.0;
+    unfiltered.max_wall_contact_fraction = 1.0;
+    FrontierDetector all(unfiltered);
+    for (const Frontier& c : all.cluster(mapper->grid())) {
+      const bool kept = std::any_of(frontiers.begin(), frontiers.end(), [&](const Frontier& f) {
+        return f.cells.size() == c.cells.size() && f.cells.front() == c.cells.front();
+      });
+      if (kept) continue;
+      const FrontierFate fate =
+          c.length_m < config.frontier.min_size_m ? FrontierFate::BelowMinimumSize : FrontierFate::WallInterior;
+      out.push_back({c.centroid, std::nullopt, c.length_m, static_cast<int>(c.cells.size()), fate});
+    }
+  }
+
+  // The simulator knows the world: a frontier without a path that gets one on the robot's map with
+  // its phantom obstacles (occupied there, free in the world) cleared was blocked by what moved.
+  void mark_blocked_by_moving_obstacles(std::vector<RemainingFrontier>& out) {
+    const bool any =
+        std::any_of(out.begin(), out.end(), [](const RemainingFrontier& r) { return r.fate == FrontierFate::NoPath; });
+    if (!any) return;
+    OccupancyGrid cleared = mapper->grid();
+    for (std::size_t i = 0; i < cleared.data.size(); ++i)
+      if (cleared.state(cleared.geometry.cell(i)) == CellState::Occupied &&
+          truth.state(truth.geometry.cell(i)) == CellState::Free)
+        cleared.data[i] = 0;
+    const Costmap cleared_costmap = inflate(cleared, config.inflation);
+    FrontierDetector probe(config.frontier);
+    const std::vector<Frontier> opened = probe.detect(cleared, cleared_costmap, sim.pose());
+    for (RemainingFrontier& r : out) {
+      if (r.fate != FrontierFate::NoPath) continue;
+      for (const Frontier& f : opened)
+        if (f.reachable() && (f.centroid - r.centroid).norm() < config.loop.goal_match_radius_m) {
+          r.fate = FrontierFate::BlockedByMovingObstacle;
+          break;
+        }
+    }
+  }
+
+  std::string explain_end() const {
+    int candidates_left = 0, given_up = 0, no_path = 0;
+    for (const RemainingFrontier& f : result.remaining_frontiers) {
+      if (f.fate == FrontierFate::BelowMinimumSize || f.fate == FrontierFate::WallInterior) continue;
+      ++candidates_left;
+      if (f.fate == FrontierFate::GivenUpStalled || f.fate == FrontierFate::GivenUpUnobservable ||
+          f.fate == FrontierFate::GivenUpNoPath)
+        ++given_up;
+      if (f.fate == FrontierFate::NoPath || f.fate == FrontierFate::BlockedByMovingObstacle) ++no_path;
+    }
+    std::ostringstream os;
+    os.precision(4);
+    switch (result.end_reason) {
+      case EndReason::NoFrontiers: os << "No frontier was left on the robot's map"; break;
+      case EndReason::UnreachableFrontiers:
+        os << candidates_left << " frontier(s) were left and none had a path on the robot's costmap";
+        break;
+      case EndReason::GoalsExhausted:
+        os << candidates_left << " frontier(s) were left; " << given_up
+           << " had been given up on (stalled, no path or unobservable), " << no_path << " had no path";
+        break;
+      case EndReason::TimeLimit:
+        os << "The time limit of " << config.loop.time_limit_s << " s ran out with " << candidates_left
+           << " frontier(s) left";
+        break;
+      case EndReason::Running: break;
+    }
+    os << ". The ground truth: " << result.exploration_rate << " % of the explorable area is known free";
+    if (result.end_reason == EndReason::NoFrontiers || result.end_reason == EndReason::UnreachableFrontiers)
+      os << (result.completed ? ", at least " : ", below ") << config.loop.completion_min_rate
+         << " %, so the run " << (result.completed ? "is" : "is not") << " completed";
+    else
+      os << "; the run is not completed";
+    os << ".";
+    return os.str();
+  }
+
+  // No selectable frontier is left: why (see EndReason)?
+  EndReason why_no_frontier() const {
+    bool reachable_left = false;
+    for (const Frontier& f : frontiers) reachable_left = reachable_left || f.reachable();
+    if (reachable_left) return EndReason::GoalsExhausted;
+    return frontiers.empty() ? EndReason::NoFrontiers : EndReason::UnreachableFrontiers;
+  }
+
+  void give_up_goal(FrontierFate reason) {
+    if (returning) {
+      end_return(false);
+      return;
+    }
+    result.give_ups.push_back({sim.time(), goal->point, sim.pose().position(), reason});
     const double r2 = config.loop.blacklist_radius_m * config.loop.blacklist_radius_m;
     auto again = std::find_if(blacklist.begin(), blacklist.end(),
                               [&](const BlacklistEntry& b) { return (b.point - goal->point).squaredNorm() < r2; });
     if (again != blacklist.end()) {
       again->active = true;
       ++again->strikes;
+      again->reason = reason;
     } else {
-      blacklist.push_back({goal->point});
+      blacklist.push_back({goal->point, 1, true, reason});
     }
     result.blacklist_points.push_back(goal->point);
     ++result.blacklisted;
@@ -228,17 +372,21 @@ struct ExplorationTrial::Impl {
     blocked_since = -1.0;
     if (plan_result.status == PlanResult::Status::StartBlocked) {
       // The robot sits where the map now says lethal (a fresh obstacle next to it): back away first.
-      start_recovery();
+      start_recovery(true);
       return;
     }
     if (plan_result.status == PlanResult::Status::GoalBlocked) {
       // The map grew and the goal point now lies in the inflated band of a wall just seen: the
       // frontier is still fine, its goal point is stale. Re-detect instead of blacklisting.
+      if (returning) {
+        end_return(false);
+        return;
+      }
       drop_goal();
       return;
     }
     if (!plan_result.ok()) {
-      give_up_goal();  // no path: unreachable
+      give_up_goal(FrontierFate::GivenUpNoPath);  // no path: unreachable
       return;
     }
     plan = simplify_path(plan_result.path, costmap, kSimplifyCostLimit);
@@ -247,7 +395,8 @@ struct ExplorationTrial::Impl {
     mode = Mode::Following;
   }
 
-  void start_recovery() {
+  void start_recovery(bool start_blocked = false) {
+    result.recovery_events.push_back({sim.time(), sim.pose().position(), start_blocked});
     recovery.reset();
     ++result.recoveries;
     mode = Mode::Recovering;
@@ -273,7 +422,7 @@ struct ExplorationTrial::Impl {
         return;
       }
       if (no_frontier_since < 0.0) no_frontier_since = t;
-      if (t - no_frontier_since >= config.loop.termination_confirm_s) finish(true, EndReason::NoFrontiers);
+      if (t - no_frontier_since >= config.loop.termination_confirm_s) end_exploration(why_no_frontier());
       return;
     }
     no_frontier_since = -1.0;
@@ -298,7 +447,7 @@ struct ExplorationTrial::Impl {
       goal_reached = false;
       if (current) {
         // Reached, yet the frontier persists (it cannot be seen from its goal): give it up.
-        give_up_goal();
+        give_up_goal(FrontierFate::GivenUpUnobservable);
         return;
       }
     }
@@ -331,6 +480,10 @@ struct ExplorationTrial::Impl {
   void control(double t) {
     const ControlInput in{sim.pose(), sim.velocity(), &costmap, &sim.last_scan(), dt, t};
     command = {};
+    if (mode == Mode::Facing) {
+      face_start_yaw();
+      return;
+    }
     if (mode == Mode::Recovering) {
       const RecoveryOutput out = recovery.update(in);
       command = out.command;
@@ -346,9 +499,9 @@ struct ExplorationTrial::Impl {
     switch (out.status) {
       case ControlOutput::Status::GoalReached:
         command = {};
-        mode = Mode::Idle;
-        goal_reached = true;
-        force_select = true;
+        mode = returning ? Mode::Facing : Mode::Idle;
+        goal_reached = !returning;
+        force_select = !returning;
         return;
       case ControlOutput::Status::Blocked:
         if (blocked_since < 0.0) blocked_since = t;
@@ -366,13 +519,26 @@ struct ExplorationTrial::Impl {
     }
     if (t - goal->last_progress >= config.loop.progress_timeout_s) {
       if (goal->recoveries >= config.loop.max_recoveries) {
-        give_up_goal();  // stalled
+        give_up_goal(FrontierFate::GivenUpStalled);
         return;
       }
       ++goal->recoveries;
       goal->last_progress = t;
       start_recovery();
     }
+  }
+
+  // At home: turns in place (braking to end on it) to the start pose's yaw, then the run ends.
+  void face_start_yaw() {
+    constexpr double kFacedRad = 0.05;
+    const double error = wrap_angle(home.yaw - sim.pose().yaw);
+    if (std::abs(error) < kFacedRad) {
+      end_return(true);
+      return;
+    }
+    const RobotDescription& robot = config.sim.robot;
+    const double w = std::min(0.5 * robot.max_omega, std::sqrt(2.0 * 0.5 * robot.max_accel_omega * std::abs(error)));
+    command = {0.0, std::copysign(w, error)};
   }
 
   bool tick() {
@@ -389,15 +555,17 @@ struct ExplorationTrial::Impl {
       check_plan(t);
       next_map_update = t + config.loop.map_update_period_s;
     }
-    if (force_select || t + 1e-9 >= next_reselect) {
+    if (!returning && (force_select || t + 1e-9 >= next_reselect)) {
       force_select = false;
       select_goal(t);
       next_reselect = t + config.loop.reselect_period_s;
       if (done) return false;
     }
     control(t);
+    if (done) return false;
     if (t + 1e-9 >= config.loop.time_limit_s) {
-      finish(false, EndReason::TimeLimit);
+      if (returning) end_return(false);
+      else end_exploration(EndReason::TimeLimit);
       return false;
     }
     return true;
@@ -440,10 +608,26 @@ const ExplorationConfig& ExplorationTrial::config() const { return impl_->config
 const char* to_string(EndReason reason) {
   switch (reason) {
     case EndReason::NoFrontiers: return "no_frontiers";
+    case EndReason::UnreachableFrontiers: return "unreachable_frontiers";
+    case EndReason::GoalsExhausted: return "goals_exhausted";
     case EndReason::TimeLimit: return "time_limit";
     case EndReason::Running: break;
   }
   return "running";
+}
+
+const char* to_string(FrontierFate fate) {
+  switch (fate) {
+    case FrontierFate::NotChosen: return "not_chosen";
+    case FrontierFate::NoPath: return "no_path";
+    case FrontierFate::BlockedByMovingObstacle: return "blocked_by_moving_obstacle";
+    case FrontierFate::GivenUpNoPath: return "given_up_no_path";
+    case FrontierFate::GivenUpStalled: return "given_up_stalled";
+    case FrontierFate::GivenUpUnobservable: return "given_up_unobservable";
+    case FrontierFate::BelowMinimumSize: return "below_minimum_size";
+    case FrontierFate::WallInterior: return "wall_interior";
+  }
+  return "unknown";
 }
 
 Pose2 default_start_pose(const OccupancyGrid& ground_truth, const ExplorationConfig& config, std::uint64_t seed) {

@@ -4,9 +4,43 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <map>
 
 namespace fhdrl {
 namespace {
+
+nlohmann::ordered_json xy(const Vec2& p) { return {p.x(), p.y()}; }
+
+nlohmann::ordered_json why_it_ended(const TrialResult& r) {
+  nlohmann::ordered_json why;
+  why["explanation"] = r.end_explanation;
+  std::map<std::string, int> by_fate;
+  nlohmann::ordered_json frontiers = nlohmann::ordered_json::array();
+  for (const RemainingFrontier& f : r.remaining_frontiers) {
+    ++by_fate[to_string(f.fate)];
+    nlohmann::ordered_json e;
+    e["fate"] = to_string(f.fate);
+    e["centroid"] = xy(f.centroid);
+    e["goal"] = f.goal ? xy(*f.goal) : nlohmann::ordered_json();
+    e["length_m"] = f.length_m;
+    e["cells"] = f.cells;
+    frontiers.push_back(e);
+  }
+  nlohmann::ordered_json counts = nlohmann::ordered_json::object();
+  for (const auto& [fate, n] : by_fate) counts[fate] = n;
+  why["remaining_frontiers_by_fate"] = counts;
+  why["remaining_frontiers"] = frontiers;
+  nlohmann::ordered_json give_ups = nlohmann::ordered_json::array();
+  for (const GiveUpEvent& g : r.give_ups)
+    give_ups.push_back({{"t_s", g.t_s}, {"goal", xy(g.goal)}, {"robot", xy(g.robot)}, {"reason", to_string(g.reason)}});
+  why["given_up"] = give_ups;
+  nlohmann::ordered_json recoveries = nlohmann::ordered_json::array();
+  for (const RecoveryEvent& e : r.recovery_events)
+    recoveries.push_back(
+        {{"t_s", e.t_s}, {"robot", xy(e.robot)}, {"trigger", e.start_blocked ? "start_blocked" : "no_progress"}});
+  why["recoveries"] = recoveries;
+  return why;
+}
 
 nlohmann::ordered_json deterministic_fields(const TrialResult& r, const TrialInfo& info) {
   nlohmann::ordered_json j;
@@ -32,6 +66,11 @@ nlohmann::ordered_json deterministic_fields(const TrialResult& r, const TrialInf
     events.push_back({{"t_s", e.t_s}, {"x", e.pose.x}, {"y", e.pose.y}, {"yaw", e.pose.yaw},
                       {"with", e.dynamic ? "dynamic" : "static"}});
   j["collision_events"] = events;
+  j["why_it_ended"] = why_it_ended(r);
+  j["return_home"] = {{"attempted", r.return_home.attempted},
+                      {"reached", r.return_home.reached},
+                      {"time_s", r.return_home.time_s},
+                      {"distance_m", r.return_home.distance_m}};
   return j;
 }
 

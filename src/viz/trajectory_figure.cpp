@@ -20,6 +20,8 @@ const cv::Scalar kCollision(0, 0, 255);
 const cv::Scalar kRobot(180, 40, 160);
 const cv::Scalar kFrontier(0, 0, 230);
 const cv::Scalar kObstacle(30, 120, 200);
+const cv::Scalar kStall(0, 200, 230);
+const cv::Scalar kFrontierLeft(200, 0, 200);
 
 // Ground truth faint (what is still unknown to the robot), the explored map dark over it.
 cv::Mat base_image(const TrajectoryFigure& f, int scale) {
@@ -86,6 +88,16 @@ cv::Mat render_trajectory(const TrajectoryFigure& f, int scale) {
     const cv::Point* outline[1] = {diamond};
     const int n[1] = {4};
     cv::polylines(img, outline, n, 1, true, {0, 0, 0}, 1, cv::LINE_AA);
+  }
+  for (const Vec2& p : f.stalls) {  // a triangle, point up
+    const cv::Point c = to_pixel(g, p, scale);
+    const int r = marker + thick;
+    const cv::Point tri[3] = {c + cv::Point(0, -r), c + cv::Point(r, r), c + cv::Point(-r, r)};
+    cv::fillConvexPoly(img, tri, 3, kStall, cv::LINE_AA);
+  }
+  for (const Vec2& p : f.frontiers_left) {  // a hollow square
+    const cv::Point c = to_pixel(g, p, scale);
+    cv::rectangle(img, c - cv::Point(marker, marker), c + cv::Point(marker, marker), kFrontierLeft, thick, cv::LINE_AA);
   }
   for (const Pose2& o : f.obstacles) cv::circle(img, to_pixel(g, o.position(), scale), marker, kObstacle, cv::FILLED, cv::LINE_AA);
   if (f.robot) {

@@ -112,7 +112,8 @@ TEST(ExplorableArea, TrackedRateEqualsAFullCountAfterEveryTick) {
 
 TEST(ExplorationTrial, ScenarioOneCompletes) {
   const LoadedMap map = load_map(data_dir() + "/maps/scenario1.yaml");
-  for (std::uint64_t seed : {1, 2}) {
+  // Seed 7 stood still at 44 % (RegulatedPurePursuit.BlockedWhileFacingOffPathTurnsTowardTheCarrotInstead).
+  for (std::uint64_t seed : {1, 2, 7}) {
     const ExplorationConfig config = fast_config();
     ExplorationTrial trial(map.grid, config, default_start_pose(map.grid, config, seed), seed);
     const TrialResult& r = trial.run();
@@ -135,6 +136,53 @@ TEST(FailureModes, UnreachableFrontierBehindNarrowGapEndsTheRun) {
   EXPECT_EQ(r.collisions, 0);
   EXPECT_LT(r.time_s, 300.0) << "it must not keep trying the gap";
   for (const Vec2& g : r.goal_points) EXPECT_LT(g.x(), 2.9) << "no goal is ever issued behind the gap";
+  // Why it ended: frontiers are left, seen through the gap, and none has a path.
+  EXPECT_EQ(r.end_reason, EndReason::UnreachableFrontiers);
+  bool behind_gap = false;
+  for (const RemainingFrontier& f : r.remaining_frontiers) {
+    EXPECT_NE(f.fate, FrontierFate::NotChosen);
+    if (f.centroid.x() > 3.1 && (f.fate == FrontierFate::NoPath || f.fate == FrontierFate::GivenUpNoPath))
+      behind_gap = true;
+  }
+  EXPECT_TRUE(behind_gap);
+}
+
+TEST(ExplorationTrial, CompletedNeedsTheGroundTruthToAgree) {
+  // The same run twice; only the ground-truth bar of "completed" differs. On scenario I a few
+  // cells the footprint could reach stay unseen, so with the bar at 100 the run is not completed.
+  const LoadedMap map = load_map(data_dir() + "/maps/scenario1.yaml");
+  ExplorationConfig config = fast_config();
+  const Pose2 start = default_start_pose(map.grid, config, 1);
+  const TrialResult normal = ExplorationTrial(map.grid, config, start, 1).run();
+  config.loop.completion_min_rate = 100.0;
+  const TrialResult strict = ExplorationTrial(map.grid, config, start, 1).run();
+  EXPECT_TRUE(normal.completed);
+  EXPECT_EQ(strict.end_reason, normal.end_reason);
+  EXPECT_DOUBLE_EQ(strict.exploration_rate, normal.exploration_rate);
+  ASSERT_LT(strict.exploration_rate, 100.0);
+  EXPECT_FALSE(strict.completed);
+}
+
+TEST(ExplorationTrial, ReturnToStartDrivesHomeAndReportsTheReturnApart) {
+  const Pose2 start{1.0, 2.0, 0.5};
+  ExplorationConfig config = fast_config();
+  const TrialResult without = ExplorationTrial(two_rooms(), config, start, 1).run();
+  config.loop.return_to_start = true;
+  ExplorationTrial trial(two_rooms(), config, start, 1);
+  const TrialResult& r = trial.run();
+  ASSERT_TRUE(r.completed) << to_string(r.end_reason);
+  // Exploration itself is the same run, measured the same way.
+  EXPECT_DOUBLE_EQ(r.time_s, without.time_s);
+  EXPECT_DOUBLE_EQ(r.distance_m, without.distance_m);
+  EXPECT_FALSE(without.return_home.attempted);
+  ASSERT_TRUE(r.return_home.attempted);
+  EXPECT_TRUE(r.return_home.reached);
+  EXPECT_LT((trial.pose().position() - start.position()).norm(), config.controller.goal_tolerance + 0.05);
+  EXPECT_LT(std::abs(wrap_angle(trial.pose().yaw - start.yaw)), 0.1);
+  EXPECT_GT(r.return_home.distance_m, 1.0) << "exploring ends in the far room";
+  EXPECT_NEAR(r.distance_m + r.return_home.distance_m, trial.distance(), 1e-9);
+  EXPECT_NEAR(r.time_s + r.return_home.time_s, trial.time(), 1e-9);
+  EXPECT_EQ(r.collisions, 0);
 }
 
 TEST(FailureModes, FreeSpaceTouchingTheMapEdgeIsNotAFrontier) {
@@ -218,8 +266,23 @@ TEST(FailureModes, StuckRobotRecoversThenBlacklistsThenEnds) {
   const TrialResult& r = trial.run();
   EXPECT_GE(r.recoveries, 1) << "the progress monitor triggers recoveries";
   EXPECT_GE(r.blacklisted, 1) << "then the stalled goal is given up";
-  EXPECT_TRUE(r.completed) << "and the run ends instead of waiting for the time limit: " << to_string(r.end_reason);
   EXPECT_LT(r.exploration_rate, 97.0) << "(it could not explore the second room)";
+  // The run ends instead of waiting for the time limit, and says honestly that it did not finish.
+  EXPECT_EQ(r.end_reason, EndReason::GoalsExhausted);
+  EXPECT_FALSE(r.completed);
+  EXPECT_LT(r.time_s, config.loop.time_limit_s);
+  // Why: every reachable frontier left was given up on as stalled, where the robot stood.
+  int stalled = 0;
+  for (const RemainingFrontier& f : r.remaining_frontiers) {
+    EXPECT_NE(f.fate, FrontierFate::NotChosen) << "a reachable frontier nobody gave up on would have been chosen";
+    if (f.fate == FrontierFate::GivenUpStalled) ++stalled;
+  }
+  EXPECT_GE(stalled, 1);
+  ASSERT_EQ(r.give_ups.size(), static_cast<std::size_t>(r.blacklisted));
+  EXPECT_EQ(r.give_ups.front().reason, FrontierFate::GivenUpStalled);
+  EXPECT_LT((r.give_ups.front().robot - Vec2(1.0, 2.0)).norm(), 0.5) << "only its recoveries moved it";
+  ASSERT_EQ(r.recovery_events.size(), static_cast<std::size_t>(r.recoveries));
+  EXPECT_FALSE(r.recovery_events.front().start_blocked);
 }
 
 // A controller that drives straight ahead whatever it sees.

@@ -40,6 +40,13 @@ struct LoopConfig {
   int max_strikes = 2;
   double termination_confirm_s = 3.0; ///< "no reachable frontier" must hold this long before the run ends
   double time_limit_s = 10800.0;     ///< simulated seconds; the run ends uncompleted after this
+  /// The ground-truth check on "completed", percent: a run that found no reachable frontier left is
+  /// completed only if at least this much of the explorable area is known free. Below it the robot's
+  /// map closed off space it never saw (a door too narrow for its costmap, marks of moving obstacles).
+  double completion_min_rate = 95.0;
+  /// After exploration ends (by anything but the time limit), drive back to the start pose; the
+  /// return's time and distance are reported apart (TrialResult::return_home).
+  bool return_to_start = false;
   double timeline_period_s = 1.0;    ///< timeline sampling period, seconds (1 Hz)
   double trajectory_spacing_m = 0.05;///< trajectory points at least this far apart, metres
   /// Throws ParameterError naming the field and the bad value.

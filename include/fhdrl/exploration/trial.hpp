@@ -30,23 +30,78 @@ struct CollisionEvent {
   bool dynamic = false;  ///< with a moving obstacle (else a wall or static obstacle)
 };
 
-/// Why a trial ended (or that it has not yet).
+/// Why a trial ended (or that it has not yet). Whether it ended *completed* is TrialResult::completed.
 enum class EndReason {
-  Running,      ///< not ended yet
-  NoFrontiers,  ///< no reachable frontier remained: exploration completed
-  TimeLimit,    ///< loop.time_limit_s of simulated time ran out
+  Running,               ///< not ended yet
+  NoFrontiers,           ///< no frontier was left on the robot's map
+  UnreachableFrontiers,  ///< frontiers were left, but none with a path on the robot's costmap
+  GoalsExhausted,        ///< reachable frontiers were left, and every one had been given up on (or refused)
+  TimeLimit,             ///< loop.time_limit_s of simulated time ran out
 };
 
-/// "running", "no_frontiers", "time_limit": the names summary.json and trials.csv carry.
+/// "running", "no_frontiers", "unreachable_frontiers", "goals_exhausted", "time_limit": the names
+/// summary.json and trials.csv carry.
 const char* to_string(EndReason reason);
 
+/// Why a frontier that was left at the end was not explored.
+enum class FrontierFate {
+  NotChosen,                ///< reachable and not given up on: the selector did not choose it (yet)
+  NoPath,                   ///< no goal cell with a path on the robot's costmap
+  BlockedByMovingObstacle,  ///< no path, but one exists once the cells that moving obstacles left
+                            ///< occupied (occupied on the robot's map, free in the world) are cleared
+  GivenUpNoPath,            ///< given up on: the planner found no path to it
+  GivenUpStalled,           ///< given up on: no progress toward it, recoveries spent
+  GivenUpUnobservable,      ///< given up on: reached, yet it did not go away
+  BelowMinimumSize,         ///< shorter than frontier.min_size_m: never a candidate
+  WallInterior,             ///< mostly along walls (frontier.max_wall_contact_fraction): never a candidate
+};
+
+/// "not_chosen", "no_path", "blocked_by_moving_obstacle", "given_up_no_path", "given_up_stalled",
+/// "given_up_unobservable", "below_minimum_size", "wall_interior".
+const char* to_string(FrontierFate fate);
+
+/// A frontier on the robot's map when the trial ended (map frame, metres).
+struct RemainingFrontier {
+  Vec2 centroid{0.0, 0.0};
+  std::optional<Vec2> goal;  ///< its goal point, when it has one
+  double length_m = 0.0;
+  int cells = 0;
+  FrontierFate fate = FrontierFate::NotChosen;
+};
+
+/// A goal given up on, and why.
+struct GiveUpEvent {
+  double t_s = 0.0;
+  Vec2 goal{0.0, 0.0};          ///< map frame
+  Vec2 robot{0.0, 0.0};         ///< where the robot was, map frame
+  FrontierFate reason = FrontierFate::GivenUpStalled;  ///< one of the GivenUp* fates
+};
+
+/// A recovery sequence (wait, back up, spin) the loop ran.
+struct RecoveryEvent {
+  double t_s = 0.0;
+  Vec2 robot{0.0, 0.0};      ///< map frame: where the robot stalled
+  bool start_blocked = false; ///< the planner found the robot inside an obstacle's band (else: no progress)
+};
+
+/// The drive back to the start pose after exploration (loop.return_to_start).
+struct ReturnResult {
+  bool attempted = false;
+  bool reached = false;       ///< within controller.goal_tolerance of the start and facing its yaw
+  double time_s = 0.0;        ///< simulated seconds of the return alone
+  double distance_m = 0.0;    ///< metres of the return alone
+};
+
 struct TrialResult {
-  bool completed = false;        ///< ended because no reachable frontier remained
+  /// Exploration is done: the run ended because no frontier the robot could reach was left on its
+  /// own map (end_reason no_frontiers or unreachable_frontiers), and the ground truth agrees: at
+  /// least loop.completion_min_rate percent of the explorable area is known free.
+  bool completed = false;
   EndReason end_reason = EndReason::Running;
-  double time_s = 0.0;           ///< simulated seconds until the end
-  double distance_m = 0.0;       ///< ground-truth path length, metres
+  double time_s = 0.0;           ///< simulated seconds until exploration ended (the return is apart)
+  double distance_m = 0.0;       ///< ground-truth path length until exploration ended, metres
   double exploration_rate = 0.0; ///< percent, 0..100
-  int collisions = 0;            ///< contact episodes (static + dynamic)
+  int collisions = 0;            ///< contact episodes (static + dynamic), the return included
   int goals = 0;                 ///< goals issued
   int blacklisted = 0;           ///< goals given up on (unreachable or stalled; never preempted ones)
   int recoveries = 0;            ///< recovery sequences run
@@ -58,6 +113,12 @@ struct TrialResult {
   std::vector<Vec2> goal_points;         ///< every goal issued, map frame
   std::vector<Vec2> blacklist_points;    ///< every goal given up on, map frame
   std::vector<CollisionEvent> collision_events;  ///< one per counted collision, in order
+  // Why it ended.
+  std::string end_explanation;  ///< one sentence: why it ended, and the ground-truth check of "completed"
+  std::vector<RemainingFrontier> remaining_frontiers;  ///< every frontier on the robot's final map
+  std::vector<GiveUpEvent> give_ups;                   ///< in order
+  std::vector<RecoveryEvent> recovery_events;          ///< in order
+  ReturnResult return_home;
 };
 
 class ExplorationTrial {

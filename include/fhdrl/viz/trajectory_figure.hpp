@@ -20,6 +20,8 @@ struct TrajectoryFigure {
   const std::vector<Vec2>* goals = nullptr;     ///< goals issued, map frame
   const std::vector<Vec2>* blacklisted = nullptr;
   std::vector<Vec2> collisions;                 ///< where the robot touched something, map frame
+  std::vector<Vec2> stalls;                     ///< where the robot stalled (a recovery started), map frame
+  std::vector<Vec2> frontiers_left;             ///< centroids of the frontiers left unexplored at the end
   const Path* plan = nullptr;                   ///< current global plan
   const std::vector<Frontier>* frontiers = nullptr;
   std::optional<Pose2> robot;                   ///< drawn as a disc with a heading tick
