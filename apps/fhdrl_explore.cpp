@@ -4,6 +4,7 @@
 #include <fhdrl/exploration/controller_factory.hpp>
 #include <fhdrl/exploration/trial.hpp>
 #include <fhdrl/exploration/trial_report.hpp>
+#include <fhdrl/io/atomic_folder.hpp>
 #include <fhdrl/io/map_io.hpp>
 #include <fhdrl/scoring/frontier_selector.hpp>
 #include <fhdrl/viz/map_image.hpp>
@@ -142,6 +143,19 @@ const fhdrl::TrialResult& run_trial(fhdrl::ExplorationTrial& trial, const std::s
   return result;
 }
 
+// A --video inside --out is written into the set of outputs, so that it appears with them.
+std::string video_target(const std::string& video, const std::optional<fhdrl::AtomicFolder>& out) {
+  namespace fs = std::filesystem;
+  if (video.empty() || !out) return video;
+  const auto folder_of = [](const fs::path& p) {
+    const fs::path n = fs::absolute(p).lexically_normal();
+    return n.filename().empty() ? n.parent_path() : n;
+  };
+  const fs::path v = fs::absolute(video).lexically_normal();
+  if (v.parent_path() != folder_of(out->target())) return video;
+  return out->file(v.filename().string());
+}
+
 int explore(Options o) {
   const fhdrl::ExplorationConfig config = config_of(o);
   const fhdrl::ControllerKind kind = fhdrl::parse_controller_kind(o.controller, "--controller");
@@ -152,15 +166,18 @@ int explore(Options o) {
   if (kind == fhdrl::ControllerKind::Td3 && o.weights.empty()) o.weights = fhdrl::app::shipped_weights();
   fhdrl::ExplorationTrial trial(map.grid, config, start, o.seed, fhdrl::make_controller(kind, config, o.weights));
 
-  if (!o.out_dir.empty()) std::filesystem::create_directories(o.out_dir);
+  // The outputs appear as a set when the trial has ended; a failed or killed run leaves none.
+  std::optional<fhdrl::AtomicFolder> out;
+  if (!o.out_dir.empty()) out.emplace(o.out_dir);
   const auto wall_start = std::chrono::steady_clock::now();
-  const fhdrl::TrialResult& result = run_trial(trial, o.video_path);
+  const fhdrl::TrialResult& result = run_trial(trial, video_target(o.video_path, out));
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
   const fhdrl::TrialInfo info{o.map_path, config.selector, o.controller, o.seed, start, wall_s};
-  if (!o.out_dir.empty()) {
-    fhdrl::write_trial_report(o.out_dir, result, info);
-    fhdrl::write_png(fhdrl::render_trajectory(figure_of(trial, false)), o.out_dir + "/trajectory.png");
+  if (out) {
+    fhdrl::write_trial_report(out->path(), result, info);
+    fhdrl::write_png(fhdrl::render_trajectory(figure_of(trial, false)), out->file("trajectory.png"));
+    out->commit();
   }
   std::cout << fhdrl::summary_json(result, info);
   if (!o.out_dir.empty()) std::cerr << "outputs in " << o.out_dir << "/ (summary.json, timeline.csv, trajectory.png)\n";

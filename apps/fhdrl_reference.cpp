@@ -6,6 +6,7 @@
 #include <fhdrl/exploration/exploration_config.hpp>
 #include <fhdrl/exploration/trial.hpp>
 #include <fhdrl/io/atomic_file.hpp>
+#include <fhdrl/io/atomic_folder.hpp>
 #include <fhdrl/io/map_io.hpp>
 #include <fhdrl/viz/map_image.hpp>
 
@@ -160,10 +161,11 @@ int reference(const Options& o) {
   }();
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
 
-  std::filesystem::create_directories(o.out_dir);
+  fhdrl::AtomicFolder out(o.out_dir);  // both files appear together, or neither
   const std::string json = reference_json(o, start, drawn, tour, reference, wall_s).dump(2) + "\n";
-  fhdrl::write_file_atomically(o.out_dir + "/reference.json", json);
-  fhdrl::write_png(reference_figure(map.grid, start, tour), o.out_dir + "/reference.png");
+  fhdrl::write_file_atomically(out.file("reference.json"), json);
+  fhdrl::write_png(reference_figure(map.grid, start, tour), out.file("reference.png"));
+  out.commit();
   std::cout << json;
   std::cerr << "reference tour " << tour.distance_m << " m through " << tour.viewpoints.size()
             << " viewpoints (start included); outputs in " << o.out_dir << "/ (reference.json, reference.png)\n";

@@ -6,6 +6,7 @@
 #include <fhdrl/exploration/trial.hpp>
 #include <fhdrl/exploration/trial_report.hpp>
 #include <fhdrl/io/atomic_file.hpp>
+#include <fhdrl/io/atomic_folder.hpp>
 #include <fhdrl/io/map_io.hpp>
 
 #include <fcntl.h>
@@ -52,13 +53,15 @@ void mark_failed(const std::string& message, TrialRow& row) {
   row.error = message;
 }
 
-// summary.json and timeline.csv (write_trial_report), and trajectory.csv (x_m,y_m).
+// summary.json and timeline.csv (write_trial_report), and trajectory.csv (x_m,y_m), written as a
+// set: the trial's folder appears with all three or not at all.
 void write_trial_files(const std::string& dir, const TrialResult& result, const TrialInfo& info) {
-  fs::create_directories(dir);
-  write_trial_report(dir, result, info);
+  AtomicFolder folder(dir);
+  write_trial_report(folder.path(), result, info);
   std::string traj = "x_m,y_m\n";
   for (const Vec2& p : result.trajectory) traj += format_fixed(p.x(), 3) + "," + format_fixed(p.y(), 3) + "\n";
-  write_file_atomically(dir + "/trajectory.csv", traj);
+  write_file_atomically(folder.file("trajectory.csv"), traj);
+  folder.commit();
 }
 
 // The rows already recorded; with `retry_failed` the failed ones are first dropped from the file.

@@ -1,0 +1,86 @@
+// fhdrl_explore's outputs appear as a set: --out and a --video inside or beside it show up only when
+// the trial has ended, so a killed or failed run leaves nothing at the requested paths.
+#include <fhdrl/io/atomic_file.hpp>
+
+#include "apps/app_runner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace fhdrl {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string shipped(const std::string& name) {
+  const char* data = std::getenv("FHDRL_DATA_DIR");
+  return std::string(data ? data : "data") + "/maps/" + name;
+}
+
+fs::path fresh_dir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path p = fs::temp_directory_path() / ("fhdrl_explore_out_" + std::to_string(::getpid()) + "_" + info->name());
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+std::vector<std::string> names(const fs::path& dir) {
+  std::vector<std::string> n;
+  for (const auto& e : fs::directory_iterator(dir)) n.push_back(e.path().filename().string());
+  std::sort(n.begin(), n.end());
+  return n;
+}
+
+TEST(ExploreOutputs, AFinishedRunWritesTheSetAndNoTemporaries) {
+  const fs::path dir = fresh_dir();
+  const std::string out = (dir / "a" / "run").string();
+  const test::AppRun run = test::run_app(
+      "fhdrl_explore", "--map " + shipped("scenario1.yaml") + " --selector nf --seed 1 --out " + out +
+                           " --video " + out + "/run.mp4",
+      false);
+  ASSERT_TRUE(run.status == 0 || run.status == 2) << run.output;  // it ran (2: not completed)
+  EXPECT_EQ(names(out), (std::vector<std::string>{"run.mp4", "summary.json", "timeline.csv", "trajectory.png"}));
+  EXPECT_EQ(names(dir), (std::vector<std::string>{"a"}));
+  EXPECT_EQ(names(dir / "a"), (std::vector<std::string>{"run"}));
+  EXPECT_NE(read_file(out + "/run.mp4").find("moov"), std::string::npos) << "a finished mp4";
+  fs::remove_all(dir);
+}
+
+TEST(ExploreOutputs, AKilledRunLeavesNothingAtTheRequestedPaths) {
+  const fs::path dir = fresh_dir();
+  const std::string out = (dir / "run").string();
+  const std::string video = (dir / "run.mp4").string();
+  // Scenario III takes seconds; killed after one, the trial is still running.
+  const std::string cmd = "timeout -s KILL 1 " + test::app_binary("fhdrl_explore") + " --map " +
+                          shipped("scenario3.yaml") + " --selector nf --seed 1 --out " + out + " --video " + video +
+                          " >/dev/null 2>&1";
+  const int status = std::system(cmd.c_str());
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) GTEST_SKIP() << "the run ended before it was killed";
+  EXPECT_FALSE(fs::exists(out)) << "a half-written output folder";
+  EXPECT_FALSE(fs::exists(video)) << "an unplayable video at the requested path";
+  for (const std::string& left : names(dir)) EXPECT_EQ(left[0], '.') << "only hidden temporaries: " << left;
+  fs::remove_all(dir);
+}
+
+TEST(ExploreOutputs, AnUnwritableOutIsBadInputBeforeTheTrial) {
+  const fs::path dir = fresh_dir();
+  write_file_atomically((dir / "file").string(), "x");
+  const test::AppRun run =
+      test::run_app("fhdrl_explore", "--map " + shipped("scenario1.yaml") + " --out " + (dir / "file" / "run").string());
+  EXPECT_EQ(run.status, 1) << run.output;
+  EXPECT_NE(run.output.find((dir / "file" / "run").string()), std::string::npos) << run.output;
+  EXPECT_EQ(names(dir), (std::vector<std::string>{"file"}));
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace fhdrl
