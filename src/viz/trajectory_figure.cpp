@@ -6,7 +6,13 @@
 #include <opencv2/videoio.hpp>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
+
+#include <unistd.h>
 
 namespace fhdrl {
 namespace {
@@ -106,14 +112,38 @@ cv::Mat render_trajectory(const TrajectoryFigure& f, int scale) {
 struct VideoRecorder::Impl {
   cv::VideoWriter writer;
   cv::Size size;
+  std::string partial;  // the file being written; renamed to the requested path by close()
 };
+
+namespace {
+
+// A fresh file beside `path`, named so that it is hidden and keeps the extension OpenCV picks the
+// container by: DIR/.NAME.partial-XXXXXX.EXT.
+std::string partial_file_beside(const std::string& path) {
+  const std::filesystem::path p(path);
+  const std::string ext = p.extension().string();
+  const std::string name = "." + p.filename().string() + ".partial-XXXXXX" + ext;
+  std::string tmpl = (p.parent_path() / name).string();
+  const int fd = ::mkstemps(tmpl.data(), static_cast<int>(ext.size()));
+  if (fd < 0) throw FileError(path, std::string("cannot create a temporary video file beside it: ") + std::strerror(errno));
+  ::close(fd);
+  return tmpl;
+}
+
+}  // namespace
 
 VideoRecorder::VideoRecorder(std::string path, double fps) : path_(std::move(path)), fps_(fps) {
   const auto dir = std::filesystem::path(path_).parent_path();
   if (!dir.empty() && !std::filesystem::is_directory(dir)) throw FileError(path_, "its directory does not exist");
+  if (std::filesystem::is_directory(path_)) throw FileError(path_, "is a directory, not a video file");
 }
 
-VideoRecorder::~VideoRecorder() { close(); }
+VideoRecorder::~VideoRecorder() {
+  if (!impl_ || impl_->partial.empty()) return;
+  // Not closed: the run failed. Drop the unfinished file instead of leaving it behind.
+  if (impl_->writer.isOpened()) impl_->writer.release();
+  ::unlink(impl_->partial.c_str());
+}
 VideoRecorder::VideoRecorder(VideoRecorder&&) noexcept = default;
 VideoRecorder& VideoRecorder::operator=(VideoRecorder&&) noexcept = default;
 
@@ -124,8 +154,11 @@ void VideoRecorder::add(const cv::Mat& frame) {
     impl_->size = cv::Size(frame.cols & ~1, frame.rows & ~1);
     const bool mp4 = path_.size() >= 4 && path_.compare(path_.size() - 4, 4, ".mp4") == 0;
     const int fourcc = mp4 ? cv::VideoWriter::fourcc('m', 'p', '4', 'v') : cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
-    if (!impl_->writer.open(path_, fourcc, fps_, impl_->size)) throw FileError(path_, "OpenCV cannot open a video writer");
+    impl_->partial = partial_file_beside(path_);
+    if (!impl_->writer.open(impl_->partial, fourcc, fps_, impl_->size))
+      throw FileError(path_, "OpenCV cannot open a video writer");
   }
+  if (impl_->partial.empty()) throw FileError(path_, "the video is already closed");
   if (frame.size() == impl_->size) {
     impl_->writer.write(frame);
   } else {
@@ -137,7 +170,15 @@ void VideoRecorder::add(const cv::Mat& frame) {
 }
 
 void VideoRecorder::close() {
-  if (impl_ && impl_->writer.isOpened()) impl_->writer.release();
+  if (!impl_ || impl_->partial.empty()) return;
+  if (impl_->writer.isOpened()) impl_->writer.release();
+  const std::string partial = std::move(impl_->partial);
+  impl_->partial.clear();
+  if (std::rename(partial.c_str(), path_.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    ::unlink(partial.c_str());
+    throw FileError(path_, "cannot move the finished video into place: " + why);
+  }
 }
 
 }  // namespace fhdrl

@@ -30,7 +30,9 @@ struct TrajectoryFigure {
 /// BGR picture of the figure; `scale` pixels per cell (0 picks one that makes the image about 800 px wide).
 cv::Mat render_trajectory(const TrajectoryFigure& figure, int scale = 0);
 
-/// Writes frames of equal size to a video file with OpenCV (mp4v for .mp4, MJPG otherwise).
+/// Writes frames of equal size to a video file with OpenCV (mp4v for .mp4, MJPG otherwise). The
+/// frames go to a hidden file beside the path (.NAME.partial-XXXXXX.EXT) that close() renames to
+/// the path, so a killed or failed run never leaves an unplayable video at the requested path.
 class VideoRecorder {
  public:
   /// Opens lazily on the first frame; throws FileError naming the path if it cannot be written.
@@ -40,7 +42,9 @@ class VideoRecorder {
   VideoRecorder& operator=(VideoRecorder&&) noexcept;
   /// Appends one BGR frame (resized to the first frame's size if it differs).
   void add(const cv::Mat& frame);
-  /// Finishes the file (also done by the destructor).
+  /// Finishes the file and renames it to the path; throws FileError naming the path when it
+  /// cannot. No frames: no file. Destroyed without close() (a failed run), the unfinished file is
+  /// removed.
   void close();
   int frames() const { return frames_; }
 

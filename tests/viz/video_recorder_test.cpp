@@ -1,0 +1,85 @@
+#include <fhdrl/core/error.hpp>
+#include <fhdrl/io/atomic_file.hpp>
+#include <fhdrl/viz/trajectory_figure.hpp>
+
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace fhdrl {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path fresh_dir() {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const fs::path p = fs::temp_directory_path() / ("fhdrl_video_" + std::to_string(::getpid()) + "_" + info->name());
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+std::vector<std::string> names(const fs::path& dir) {
+  std::vector<std::string> n;
+  for (const auto& e : fs::directory_iterator(dir)) n.push_back(e.path().filename().string());
+  return n;
+}
+
+cv::Mat frame(int i) { return cv::Mat(64, 96, CV_8UC3, cv::Scalar(i * 20 % 255, 100, 200)); }
+
+TEST(VideoRecorder, TheVideoAppearsAtItsPathOnlyWhenFinished) {
+  const fs::path dir = fresh_dir();
+  const std::string path = (dir / "run.mp4").string();
+  VideoRecorder video(path, 10.0);
+  for (int i = 0; i < 5; ++i) video.add(frame(i));
+  EXPECT_FALSE(fs::exists(path)) << "an unfinished video at the requested path";
+  const auto during = names(dir);
+  ASSERT_EQ(during.size(), 1u);
+  EXPECT_EQ(during[0].rfind(".run.mp4.partial-", 0), 0u) << during[0];
+  EXPECT_EQ(fs::path(during[0]).extension(), ".mp4") << "keeps the extension OpenCV picks the container by";
+  video.close();
+  EXPECT_EQ(names(dir), (std::vector<std::string>{"run.mp4"}));
+  const std::string bytes = read_file(path);
+  EXPECT_NE(bytes.find("moov"), std::string::npos) << "a finished mp4 has its index";
+  EXPECT_EQ(video.frames(), 5);
+  fs::remove_all(dir);
+}
+
+TEST(VideoRecorder, AFailedOrKilledRunLeavesNothingAtThePath) {
+  const fs::path dir = fresh_dir();
+  const std::string path = (dir / "run.mp4").string();
+  {
+    VideoRecorder video(path, 10.0);
+    video.add(frame(0));
+  }  // destroyed unclosed: the trial threw
+  EXPECT_TRUE(names(dir).empty());
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    VideoRecorder video(path, 10.0);
+    for (int i = 0; i < 3; ++i) video.add(frame(i));
+    ::raise(SIGKILL);
+    ::_exit(1);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  EXPECT_FALSE(fs::exists(path));
+  fs::remove_all(dir);
+}
+
+TEST(VideoRecorder, BadPathsNameThemselves) {
+  const fs::path dir = fresh_dir();
+  EXPECT_THROW(VideoRecorder((dir / "missing" / "a.mp4").string(), 10.0), FileError);
+  EXPECT_THROW(VideoRecorder(dir.string(), 10.0), FileError);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace fhdrl
