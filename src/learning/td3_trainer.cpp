@@ -6,6 +6,9 @@
 #include <fhdrl/nn/mlp_io.hpp>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdint>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <ostream>
@@ -59,14 +62,6 @@ std::string stem_of(const std::string& out_path) {
 
 std::string fmt(double v) { return format_general(v, 6); }
 
-std::ofstream open_csv(const std::string& path, bool append, const std::vector<std::string>& header) {
-  const bool exists = std::filesystem::exists(path);
-  std::ofstream f(path, append ? std::ios::app : std::ios::trunc);
-  if (!f) throw FileError(path, "cannot write the training log");
-  if (!append || !exists) f << csv_row(header);
-  return f;
-}
-
 // The n-th comma-separated field of a log row (the training logs hold no quoted fields).
 std::string csv_field(const std::string& line, std::size_t n) {
   std::size_t begin = 0;
@@ -76,16 +71,27 @@ std::string csv_field(const std::string& line, std::size_t n) {
   return line.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
 }
 
+// The step column's value; a field that is not a whole number reads as past every step (dropped).
+std::int64_t logged_step(const std::string& field) {
+  char* end = nullptr;
+  errno = 0;
+  const long long value = std::strtoll(field.c_str(), &end, 10);
+  if (field.empty() || errno == ERANGE || end != field.c_str() + field.size()) return INT64_MAX;
+  return value;
+}
+
 // On resume: drops the rows of a training log whose step column is past the checkpoint's step
 // (written after the checkpoint by a run that was then killed), so the log continues exactly.
 void drop_rows_after(const std::string& path, std::size_t step_column, std::int64_t step) {
   if (!std::filesystem::exists(path)) return;
-  std::istringstream in(read_file(path));
+  std::string text = read_file(path);
+  text.erase(text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1);  // a row cut short by a kill
+  std::istringstream in(text);
   std::string kept, line;
   bool header = true;
   while (std::getline(in, line)) {
     if (line.empty()) continue;
-    if (!header && std::stoll(csv_field(line, step_column)) > step) continue;
+    if (!header && logged_step(csv_field(line, step_column)) > step) continue;
     header = false;
     kept += line + "\n";
   }
@@ -158,12 +164,13 @@ void Td3Trainer::resume() {
 }
 
 void Td3Trainer::open_logs(bool append) {
-  episodes_csv_ = open_csv(stem_ + "_episodes.csv", append,
-                           {"episode", "step", "outcome", "return", "length", "time_s", "goal_distance"});
-  losses_csv_ = open_csv(stem_ + "_losses.csv", append, {"step", "critic_loss", "actor_loss", "sigma"});
-  eval_csv_ = open_csv(stem_ + "_eval.csv", append,
+  episodes_csv_ = CsvLog(stem_ + "_episodes.csv",
+                           {"episode", "step", "outcome", "return", "length", "time_s", "goal_distance"}, append);
+  losses_csv_ = CsvLog(stem_ + "_losses.csv", {"step", "critic_loss", "actor_loss", "sigma"}, append);
+  eval_csv_ = CsvLog(stem_ + "_eval.csv",
                        {"step", "episodes", "success_rate", "collision_rate", "timeout_rate", "mean_time_s",
-                        "mean_return"});
+                        "mean_return"},
+                     append);
 }
 
 EvalResult Td3Trainer::run() {
@@ -231,7 +238,7 @@ void Td3Trainer::update() {
 }
 
 void Td3Trainer::finish_episode(const NavStep& s) {
-  episodes_csv_ << csv_row({std::to_string(state_.episode), std::to_string(state_.step), outcome_name(s.outcome),
+  episodes_csv_.add({std::to_string(state_.episode), std::to_string(state_.step), outcome_name(s.outcome),
                             fmt(episode_return_), std::to_string(env_.steps()), fmt(env_.elapsed()),
                             fmt(env_.goal_distance())});
   recent_.push_back(s.outcome == EpisodeOutcome::Goal ? 1 : 0);
@@ -262,10 +269,8 @@ void Td3Trainer::log_progress() {
                 step < config_.start_steps ? 1.0 : config_.noise.sigma(step), env_.goal_max(), total_s);
   log_ << line;
   log_.flush();
-  losses_csv_ << csv_row({std::to_string(step), fmt(last_losses_.critic_loss), fmt(last_losses_.actor_loss),
+  losses_csv_.add({std::to_string(step), fmt(last_losses_.critic_loss), fmt(last_losses_.actor_loss),
                           fmt(config_.noise.sigma(step))});
-  losses_csv_.flush();
-  episodes_csv_.flush();
   return_sum_window_ = 0.0;
   episodes_window_ = 0;
   updates_window_ = 0;
@@ -274,9 +279,8 @@ void Td3Trainer::log_progress() {
 
 EvalResult Td3Trainer::evaluate() {
   EvalResult r = evaluate_actor(td3_.actor(), eval_env_, config_.eval_episodes, eval_seed_, eval_shield_.get());
-  eval_csv_ << csv_row({std::to_string(state_.step), std::to_string(r.episodes), fmt(r.success_rate()),
+  eval_csv_.add({std::to_string(state_.step), std::to_string(r.episodes), fmt(r.success_rate()),
                         fmt(r.collision_rate()), fmt(r.timeout_rate()), fmt(r.mean_time_s), fmt(r.mean_return)});
-  eval_csv_.flush();
   log_ << "eval step " << state_.step << " " << r.to_json() << "\n";
   // Ties go to the later policy: it has seen more data.
   if (r.success_rate() - 0.5 * r.collision_rate() >= state_.best_success) {
@@ -293,10 +297,7 @@ void Td3Trainer::save_actor(const std::string& path) {
 }
 
 void Td3Trainer::checkpoint() {
-  // The logs hold every row up to this step before the checkpoint says training got here.
-  episodes_csv_.flush();
-  losses_csv_.flush();
-  eval_csv_.flush();
+  // The logs already hold every row up to this step (CsvLog writes each row as it is added).
   save_training_checkpoint(checkpoint_dir_, td3_, state_, outputs_.checkpoint_hook);
   save_actor(outputs_.out_path);
 }

@@ -4,6 +4,7 @@
 
 #include <fhdrl/core/error.hpp>
 #include <fhdrl/io/atomic_file.hpp>
+#include <fhdrl/io/csv.hpp>
 #include <fhdrl/io/safetensors.hpp>
 #include <fhdrl/learning/td3_trainer.hpp>
 
@@ -122,6 +123,61 @@ TEST_P(CheckpointKill, LeavesThePreviousCheckpointAndResumesExactly) {
 // 1..11: inside Td3::save_checkpoint's files; 12: after trainer.json, before the renames;
 // 13: after the old checkpoint was renamed away and before the new one took its place.
 INSTANTIATE_TEST_SUITE_P(AfterEachFile, CheckpointKill, ::testing::Values(1, 5, 10, 11, 12, 13));
+
+// A run killed before its logs' first rows reached the disk left them empty, or with a row cut
+// short; the resumed run writes the header once and continues the rows exactly.
+TEST(TrainingLogs, ResumeRestoresAnEmptiedHeaderAndDropsACutRow) {
+  test::TempDir dir;
+  const std::string ref = dir.file("ref.safetensors");
+  train(100, ref);
+  train(300, ref, dir.file("ref_checkpoint"));
+
+  const std::string out = dir.file("run.safetensors");
+  train(100, out);
+  write_file_atomically(dir.file("run_episodes.csv"), "");  // killed before anything was written
+  const std::string losses = read_file(dir.file("run_losses.csv"));
+  write_file_atomically(dir.file("run_losses.csv"), losses + "15");  // a row "150,..." cut short by the kill
+  train(300, out, dir.file("run_checkpoint"));
+
+  const std::string ref_episodes = read_file(dir.file("ref_episodes.csv"));
+  const std::string episodes = read_file(dir.file("run_episodes.csv"));
+  EXPECT_EQ(episodes.rfind("episode,step,", 0), 0u) << "the header is back, first";
+  EXPECT_EQ(episodes.find("episode,step,", 1), std::string::npos) << "once";
+  // The rows before the checkpoint were lost with the file; the rest continue as uninterrupted.
+  const std::string ref_after = ref_episodes.substr(ref_episodes.find('\n') + 1);
+  const std::string run_rows = episodes.substr(episodes.find('\n') + 1);
+  ASSERT_FALSE(run_rows.empty());
+  EXPECT_EQ(ref_after.substr(ref_after.size() - run_rows.size()), run_rows);
+  EXPECT_EQ(read_file(dir.file("run_losses.csv")), read_file(dir.file("ref_losses.csv")));
+}
+
+// Every row is on disk as soon as it is added: a kill right after leaves the header and the rows.
+TEST(TrainingLogs, RowsSurviveAKillAtOnce) {
+  test::TempDir dir;
+  const std::string path = dir.file("log.csv");
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    CsvLog log(path, {"step", "value"}, false);
+    log.add({"1", "0.5"});
+    log.add({"2", "0.25"});
+    ::raise(SIGKILL);
+    ::_exit(1);
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  EXPECT_EQ(read_file(path), "step,value\n1,0.5\n2,0.25\n");
+  {
+    CsvLog resumed(path, {"step", "value"}, true);
+    resumed.add({"3", "0.125"});
+  }
+  EXPECT_EQ(read_file(path), "step,value\n1,0.5\n2,0.25\n3,0.125\n") << "appended, header once";
+  { CsvLog fresh(path, {"step", "value"}, false); }
+  EXPECT_EQ(read_file(path), "step,value\n") << "a new run starts the log again";
+  EXPECT_THROW(CsvLog(dir.path().string(), {"a"}, true), FileError);
+  EXPECT_THROW(CsvLog(dir.file("no/such/log.csv"), {"a"}, true), FileError);
+}
 
 TEST(TrainingCheckpoint, ResolvesTheOldFolderWhenKilledBetweenTheRenames) {
   test::TempDir dir;

@@ -2,6 +2,7 @@
 /// The TD3 training loop of the navigation policy on NavEnv, as `fhdrl_train` runs it: act (random
 /// for start_steps, then the actor plus decaying Gaussian noise, optionally shielded), store the
 /// transition, update, and every so often log, evaluate (keeping the best actor) and checkpoint.
+#include <fhdrl/io/csv.hpp>
 #include <fhdrl/learning/evaluation.hpp>
 #include <fhdrl/learning/nav_env.hpp>
 #include <fhdrl/learning/td3.hpp>
@@ -73,7 +74,7 @@ class Td3Trainer {
   Td3 td3_;
   TrainerState state_;
   Rng rng_;
-  std::ofstream episodes_csv_, losses_csv_, eval_csv_;
+  CsvLog episodes_csv_, losses_csv_, eval_csv_;
   NavEnv env_, eval_env_;
   std::uint64_t eval_seed_ = 0;
   std::unique_ptr<DynamicShield> shield_, eval_shield_;
