@@ -2,6 +2,8 @@
 #include <fhdrl/io/atomic_file.hpp>
 #include <fhdrl/io/map_io.hpp>
 
+#include "io/yaml_sections.hpp"
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <yaml-cpp/yaml.h>
@@ -347,12 +349,7 @@ std::string map_image_path(const std::string& yaml_path, const std::string& imag
 
 MapMetadata load_map_metadata(const std::string& yaml_path) {
   const std::string text = read_file(yaml_path);
-  YAML::Node doc;
-  try {
-    doc = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw FormatError(yaml_path, "malformed YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
-  }
+  const YAML::Node doc = yaml_sections::load_text(text, yaml_path);
   if (!doc.IsMap()) throw FormatError(yaml_path, "expected a YAML map of map_server fields, got " + node_text(doc));
 
   MapMetadata m;

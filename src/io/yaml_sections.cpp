@@ -2,6 +2,7 @@
 
 #include <fhdrl/core/error.hpp>
 #include <fhdrl/core/text.hpp>
+#include <fhdrl/io/atomic_file.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -34,16 +35,70 @@ std::vector<std::pair<std::string, std::string>> FieldTable::values() const {
   return out;
 }
 
+namespace {
+
+// Where the quoted scalar opened at text[open] ends, or npos when the text ends first. Double
+// quotes end at the first '"' not escaped by a backslash; single quotes at a '\'' not doubled.
+std::size_t closing_quote(const std::string& text, std::size_t open) {
+  const char quote = text[open];
+  for (std::size_t i = open + 1; i < text.size(); ++i) {
+    if (quote == '"' && text[i] == '\\') {
+      ++i;
+    } else if (text[i] == quote) {
+      if (quote == '\'' && i + 1 < text.size() && text[i + 1] == '\'') {
+        ++i;
+      } else {
+        return i;
+      }
+    }
+  }
+  return std::string::npos;
+}
+
+// yaml-cpp reads a quote left open to the end of the file as a scalar holding the rest of the
+// file; every quoted scalar's opening quote must therefore have its closing one.
+void check_quotes(const YAML::Node& node, const std::string& text, const std::string& path) {
+  if (node.IsMap()) {
+    for (const auto& entry : node) {
+      check_quotes(entry.first, text, path);
+      check_quotes(entry.second, text, path);
+    }
+  } else if (node.IsSequence()) {
+    for (const auto& item : node) check_quotes(item, text, path);
+  } else if (node.IsScalar()) {
+    const int pos = node.Mark().pos;
+    if (pos < 0 || static_cast<std::size_t>(pos) >= text.size()) return;
+    const char c = text[static_cast<std::size_t>(pos)];
+    if ((c == '"' || c == '\'') && closing_quote(text, static_cast<std::size_t>(pos)) == std::string::npos)
+      throw FormatError(path, "malformed YAML at line " + std::to_string(node.Mark().line + 1) + ", column " +
+                                  std::to_string(node.Mark().column + 1) + ": the quote " + std::string(1, c) +
+                                  " is never closed");
+  }
+}
+
+}  // namespace
+
+YAML::Node load_text(const std::string& text, const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw FormatError(path, "malformed YAML at line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
+  }
+  check_quotes(root, text, path);
+  return root;
+}
+
 YAML::Node load_file(const std::string& path, const std::string& what) {
   if (std::filesystem::exists(path) && !std::filesystem::is_regular_file(path))
     throw FileError(path, "the " + what + " is not a regular file");
+  std::string text;
   try {
-    return YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
+    text = read_file(path);
+  } catch (const FileError&) {
     throw FileError(path, "cannot read the " + what);
-  } catch (const YAML::Exception& e) {
-    throw FormatError(path, std::string("malformed YAML: ") + e.what());
   }
+  return load_text(text, path);
 }
 
 namespace {

@@ -68,8 +68,12 @@ class FieldTable {
   std::vector<std::pair<std::string, std::function<std::string()>>> texts_;
 };
 
-/// Parses `path`; FileError when it cannot be read (`what` names the file's role), FormatError for
-/// bad YAML. A null node for an empty file.
+/// Parses `text` read from `path`; FormatError naming `path` and the line for bad YAML, including a
+/// quoted scalar whose closing quote is missing (which yaml-cpp alone accepts).
+YAML::Node load_text(const std::string& text, const std::string& path);
+
+/// Parses `path` (load_text of its bytes); FileError when it cannot be read (`what` names the
+/// file's role), FormatError for bad YAML. A null node for an empty file.
 YAML::Node load_file(const std::string& path, const std::string& what);
 
 /// Applies every section of `root` (which must be a map) through `sections`. FormatError naming

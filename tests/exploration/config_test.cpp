@@ -153,6 +153,38 @@ TEST(ExplorationConfig, HostileValuesAreRefusedNamingFileAndField) {
   }
 }
 
+TEST(ExplorationConfig, AnUnclosedQuoteIsRefusedNamingTheFileAndLine) {
+  // yaml-cpp alone reads a quote left open as a scalar holding the rest of the file: `selector: "fh`
+  // loaded as the selector "fh " (or swallowed every section after it).
+  const std::pair<std::string, std::string> cases[] = {
+      {"heuristic:\n  selector: \"fh\n", "line 2"},
+      {"mapping:\n  backend: logodds\nheuristic:\n  selector: 'fh\n", "line 4"},
+      {"heuristic:\n  selector: \"fh\nloop:\n  control_hz: 10\n", "line 2"},
+      {"heuristic: {alpha: 1.6}\nlidar:\n  frame: \"a\\\"\n", "line 3"},  // the only closing quote is escaped
+      {"heuristic:\n  selector: 'it''s\n", "line 2"},                       // so is this one
+  };
+  int k = 0;
+  for (const auto& [yaml, line] : cases) {
+    const std::string path = write_temp("unclosed" + std::to_string(k++) + ".yaml", yaml);
+    try {
+      load_exploration_config(path);
+      ADD_FAILURE() << yaml << " was accepted";
+    } catch (const FormatError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(path), std::string::npos) << what;
+      EXPECT_NE(what.find(line), std::string::npos) << what;
+      EXPECT_NE(what.find("never closed"), std::string::npos) << what;
+    }
+  }
+  // Closed quotes of both kinds, escapes and quotes inside plain scalars still load.
+  const std::string good = write_temp("quoted.yaml", "mapping:\n  backend: 'logodds'\n"
+                                                     "heuristic: {\"alpha\": 1.5, 'beta': 4.0, selector: \"nf\"}  # it's \"fine\"\n");
+  const ExplorationConfig c = load_exploration_config(good);
+  EXPECT_EQ(c.selector, "nf");
+  EXPECT_DOUBLE_EQ(c.heuristic.alpha, 1.5);
+  EXPECT_DOUBLE_EQ(c.heuristic.beta, 4.0);
+}
+
 TEST(ExplorationConfig, Td3ControllerSection) {
   const std::string good = write_temp("td3.yaml", "td3_controller:\n  goal_mode: frontier\n  collision:\n    robot_radius: 0.25\n");
   const ExplorationConfig c = load_exploration_config(good);

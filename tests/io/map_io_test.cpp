@@ -199,6 +199,14 @@ TEST(MapIoErrors, MalformedYaml) {
   expect_error<FormatError>([] { load_map(fixture("malformed.yaml")); }, {"malformed.yaml", "malformed YAML"});
 }
 
+TEST(MapIoErrors, UnclosedQuoteNamesFileAndLine) {
+  TempDir dir;
+  // yaml-cpp alone read this as the image "a.pgm resolution: 0.05 ..." and failed on a missing field.
+  const std::string yaml = dir.file("unclosed.yaml");
+  write_bytes(yaml, "image: \"a.pgm\nresolution: 0.05\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.2\n");
+  expect_error<FormatError>([&] { load_map(yaml); }, {"unclosed.yaml", "line 1", "never closed"});
+}
+
 TEST(MapIoErrors, MissingField) {
   expect_error<FormatError>([] { load_map(fixture("missing_field.yaml")); }, {"missing_field.yaml", "occupied_thresh"});
 }
