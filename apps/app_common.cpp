@@ -48,7 +48,10 @@ std::string exit_codes_help() {
 
 int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
   const std::string name = app.get_name();
-  app.footer("\n" + exit_codes_help());
+  // Kept after a footer of the app's own (its examples), added once.
+  const std::string footer = app.get_footer();
+  if (footer.find(exit_codes_help()) == std::string::npos)
+    app.footer(footer.empty() ? "\n" + exit_codes_help() : footer + "\n" + exit_codes_help());
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -89,6 +92,16 @@ CLI::Option* add_seed_option(CLI::App& app, const std::string& name, std::uint64
           },
           help + " [default " + std::to_string(seed) + "]")
       ->type_name("UINT");
+}
+
+void create_parent_folders(const std::string& path, const std::string& option) {
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  if (parent.empty()) return;
+  std::error_code ec;
+  std::filesystem::create_directories(parent, ec);
+  if (ec || !std::filesystem::is_directory(parent))
+    throw FileError(path, "cannot create the folder " + parent.string() + " for " + option +
+                              (ec ? ": " + ec.message() : std::string()));
 }
 
 std::string shipped_weights() {

@@ -20,7 +20,7 @@ enum ExitCode : int {
 /// The paragraph on exit statuses that ends every app's --help.
 std::string exit_codes_help();
 
-/// Ends `app`'s --help with exit_codes_help(), parses the command line into `app`, then runs
+/// Ends `app`'s --help with exit_codes_help() (after the footer the app set, if any), parses the command line into `app`, then runs
 /// `body` and returns its exit status. --help prints
 /// and returns 0; a command-line error or an fhdrl::Error prints "NAME: error: ..." and returns
 /// kExitBadInput; any other exception prints "NAME: internal error: ..." and returns
@@ -31,6 +31,11 @@ int run(CLI::App& app, int argc, char** argv, const std::function<int()>& body);
 /// value or one past 2^64 − 1 is a command-line error naming the option (CLI11 alone would wrap
 /// -1 round to 2^64 − 1, clamp 2^64 and read "" as 0).
 CLI::Option* add_seed_option(CLI::App& app, const std::string& name, std::uint64_t& seed, const std::string& help);
+
+/// Creates the missing folders above the output file `path` (given with `option`), as --out does
+/// for a folder; FileError naming the path and the option when they cannot be made. Call it just
+/// before writing, so that a run that fails first leaves no empty folder.
+void create_parent_folders(const std::string& path, const std::string& option);
 
 /// The shipped TD3 actor (weights/td3_actor.safetensors), looked up in this order: the folder beside
 /// $FHDRL_DATA_DIR, the source tree the app was built from, the installed share/fhdrl/weights/.

@@ -113,6 +113,9 @@ TEST(TrainApp, HelpEndsWithTheExitCodes) {
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("Exit status: 0"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("3 internal error"), std::string::npos) << r.output;
+  // The examples stay in front of it (app::run used to replace the footer that held them).
+  EXPECT_NE(r.output.find("Examples:\n  fhdrl_train --config configs/td3.yaml"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("Exit status: 0"), r.output.rfind("Exit status: 0")) << "once";
 }
 
 }  // namespace
