@@ -157,7 +157,9 @@ int run(const Options& o) {
   if (!o.png_path.empty()) {
     std::vector<Vec2> tour;
     for (const std::size_t i : tour_order(sel)) tour.push_back(frontiers[i].goal ? *frontiers[i].goal : frontiers[i].centroid);
-    write_png(draw_frontier_figure(map.grid, frontiers, robot, sel.chosen, tour), o.png_path);
+    const cv::Mat figure = draw_frontier_figure(map.grid, frontiers, robot, sel.chosen, tour);
+    app::create_parent_folders(o.png_path, "--png");
+    write_png(figure, o.png_path);
   }
   return app::kExitOk;
 }

@@ -150,6 +150,19 @@ TEST_F(FrontiersAppFiles, FindsTheFrontierWritesPngAndHonoursHeuristicFlags) {
   EXPECT_NE(t.output.find(" *    0 "), std::string::npos) << t.output;
 }
 
+// The --help example writes out/frontiers.png: a folder that does not exist yet is made (it was
+// "cannot create a temporary file beside it"), and only once the figure is ready.
+TEST_F(FrontiersAppFiles, PngIntoAFolderThatDoesNotExistYet) {
+  const fs::path png = dir_ / "out" / "sub" / "frontiers.png";
+  const RunResult r = run_app("--map " + yaml_.string() + " --pose 1.5,2.0,0 --png " + png.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_GT(fs::file_size(png), 100u);
+  const fs::path never = dir_ / "never" / "f.png";
+  const RunResult bad = run_app("--map " + yaml_.string() + " --pose 0.0,0.0,0 --png " + never.string());
+  EXPECT_EQ(bad.status, 1) << bad.output;  // the pose is in the wall: no folder is made
+  EXPECT_FALSE(fs::exists(dir_ / "never"));
+}
+
 TEST_F(FrontiersAppFiles, TourReportsGainAndOrderAndDrawsTheTour) {
   const fs::path png = dir_ / "tour.png";
   const RunResult r = run_app("--json --selector tour --map " + yaml_.string() + " --pose 1.5,2.0,0 --png " +
