@@ -57,3 +57,23 @@ if(NOT FHDRL_SANITIZE)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
   set_tests_properties(consumer.find_package PROPERTIES LABELS slow TIMEOUT 600)
 endif()
+
+# Every example command of README.md and of each app's --help runs, with the arguments shown
+# (tests/docs/documented_commands.py; the few long runs it shortens are listed there).
+if(FHDRL_BUILD_APPS AND NOT FHDRL_SANITIZE)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    set(FHDRL_DOC_ARGS --source-dir ${PROJECT_SOURCE_DIR} --build-dir ${PROJECT_BINARY_DIR}
+                       --shared-dir ${PROJECT_SOURCE_DIR}/../shared)
+    set(FHDRL_DOC_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/docs/documented_commands.py)
+    add_test(NAME docs.readme_commands
+             COMMAND ${Python3_EXECUTABLE} ${FHDRL_DOC_SCRIPT} --readme ${PROJECT_SOURCE_DIR}/README.md ${FHDRL_DOC_ARGS})
+    set(FHDRL_DOC_TESTS docs.readme_commands)
+    foreach(app ${FHDRL_APPS})
+      add_test(NAME docs.help_examples.${app}
+               COMMAND ${Python3_EXECUTABLE} ${FHDRL_DOC_SCRIPT} --help-of ${app} ${FHDRL_DOC_ARGS})
+      list(APPEND FHDRL_DOC_TESTS docs.help_examples.${app})
+    endforeach()
+    set_tests_properties(${FHDRL_DOC_TESTS} PROPERTIES LABELS slow TIMEOUT 600)
+  endif()
+endif()
