@@ -5,6 +5,7 @@ option(FHDRL_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(FHDRL_BUILD_APPS "Build the command-line apps" ON)
 option(FHDRL_BUILD_BENCHMARKS "Build fhdrl_microbench (Google Benchmark)" OFF)
 option(FHDRL_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(FHDRL_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (clang only), everything with ASan + UBSan + coverage for libFuzzer" OFF)
 option(FHDRL_BUILD_PYTHON "Build the nanobind extension of the Python package (python/; pip sets this)" OFF)
 option(FHDRL_LEARNER_SIMD "Batched Mlp products (training) on an AVX-512 or AVX2+FMA GEMM where the CPU has it (checked at run time); the single-sample forward (inference) is never affected" ON)
 
@@ -18,6 +19,15 @@ endif()
 
 if(FHDRL_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+if(FHDRL_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "FHDRL_BUILD_FUZZERS needs clang (configure with CXX=clang++): libFuzzer comes with clang")
+  endif()
+  # The library is instrumented for libFuzzer's coverage (fuzzer-no-link); only the fuzz targets link its main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -106,6 +116,10 @@ endif()
 
 if(FHDRL_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+
+if(FHDRL_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 if(FHDRL_BUILD_PYTHON)

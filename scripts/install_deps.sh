@@ -2,7 +2,8 @@
 # Installs the Debian packages fhdrl needs, only those that are missing. Run as root (or with sudo).
 set -euo pipefail
 packages=(cmake ninja-build g++ pkg-config libeigen3-dev libopencv-dev libbox2d-dev liboctomap-dev
-          libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev)
+          libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
+          clang)  # clang: the libFuzzer targets (scripts/fuzz.sh)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,0 +1,15 @@
+# libFuzzer targets (FHDRL_BUILD_FUZZERS, clang): each links only the module it fuzzes.
+# scripts/fuzz.sh builds them (target fhdrl_fuzzers) and runs each on its committed corpus.
+set(FHDRL_FUZZ_LIBS_map_loader fhdrl::io)
+set(FHDRL_FUZZ_LIBS_safetensors fhdrl::io)
+set(FHDRL_FUZZ_LIBS_exploration_config fhdrl::exploration)
+set(FHDRL_FUZZ_LIBS_training_config fhdrl::learning)
+set(FHDRL_FUZZERS "")
+foreach(name map_loader safetensors exploration_config training_config)
+  add_executable(fhdrl_fuzz_${name} fuzz_${name}.cpp)
+  target_include_directories(fhdrl_fuzz_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(fhdrl_fuzz_${name} PRIVATE ${FHDRL_FUZZ_LIBS_${name}} fhdrl_warnings)
+  target_link_options(fhdrl_fuzz_${name} PRIVATE -fsanitize=fuzzer)
+  list(APPEND FHDRL_FUZZERS fhdrl_fuzz_${name})
+endforeach()
+add_custom_target(fhdrl_fuzzers DEPENDS ${FHDRL_FUZZERS})
