@@ -6,12 +6,15 @@
 #include <opencv2/videoio.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <random>
 
+#include <fcntl.h>
 #include <unistd.h>
 
 namespace fhdrl {
@@ -118,16 +121,26 @@ struct VideoRecorder::Impl {
 namespace {
 
 // A fresh file beside `path`, named so that it is hidden and keeps the extension OpenCV picks the
-// container by: DIR/.NAME.partial-XXXXXX.EXT.
+// container by: DIR/.NAME.partial-PID-N-RANDOM.EXT. Created with 0666 so that the umask gives the
+// finished video the mode any new file gets (mkstemps would make it 0600).
 std::string partial_file_beside(const std::string& path) {
+  static std::atomic<unsigned> counter{0};
   const std::filesystem::path p(path);
-  const std::string ext = p.extension().string();
-  const std::string name = "." + p.filename().string() + ".partial-XXXXXX" + ext;
-  std::string tmpl = (p.parent_path() / name).string();
-  const int fd = ::mkstemps(tmpl.data(), static_cast<int>(ext.size()));
-  if (fd < 0) throw FileError(path, std::string("cannot create a temporary video file beside it: ") + std::strerror(errno));
-  ::close(fd);
-  return tmpl;
+  std::random_device entropy;
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    char suffix[64];
+    std::snprintf(suffix, sizeof suffix, ".partial-%ld-%u-%08x", static_cast<long>(::getpid()), counter++,
+                  static_cast<unsigned>(entropy()));
+    const std::string candidate =
+        (p.parent_path() / ("." + p.filename().string() + suffix + p.extension().string())).string();
+    const int fd = ::open(candidate.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd >= 0) {
+      ::close(fd);
+      return candidate;
+    }
+    if (errno != EEXIST) break;
+  }
+  throw FileError(path, std::string("cannot create a temporary video file beside it: ") + std::strerror(errno));
 }
 
 }  // namespace

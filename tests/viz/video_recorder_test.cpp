@@ -6,9 +6,11 @@
 
 #include <csignal>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -48,6 +50,12 @@ TEST(VideoRecorder, TheVideoAppearsAtItsPathOnlyWhenFinished) {
   const std::string bytes = read_file(path);
   EXPECT_NE(bytes.find("moov"), std::string::npos) << "a finished mp4 has its index";
   EXPECT_EQ(video.frames(), 5);
+  // The mode any new file gets here (the umask's), not a temporary file's 0600.
+  std::ofstream((dir / "plain").string()) << "x";
+  struct stat video_mode {}, plain_mode {};
+  ASSERT_EQ(::stat(path.c_str(), &video_mode), 0);
+  ASSERT_EQ(::stat((dir / "plain").c_str(), &plain_mode), 0);
+  EXPECT_EQ(video_mode.st_mode & 0777, plain_mode.st_mode & 0777);
   fs::remove_all(dir);
 }
 
