@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Writes the seed corpora of the libFuzzer targets into fuzz/corpus/<target>/ (small files only).
 
-Run from the repository root: python3 fuzz/make_seed_corpus.py. The inputs a fuzz run found that
-crashed are added by hand beside these (named crash-*), and stay as regression seeds.
+Run from the repository root: python3 fuzz/make_seed_corpus.py. An input a fuzz run found that
+crashed is added by hand beside these (named crash-*) and stays: scripts/fuzz.sh replays every
+corpus file first, and the ctest FuzzCorpus.* (tests/fuzz_corpus/) replays them in every build.
 """
 import json
 import os

@@ -77,3 +77,19 @@ if(FHDRL_BUILD_APPS AND NOT FHDRL_SANITIZE)
     set_tests_properties(${FHDRL_DOC_TESTS} PROPERTIES LABELS slow TIMEOUT 600)
   endif()
 endif()
+
+# The libFuzzer targets' committed corpora, replayed through their entry points in every build
+# (tests/fuzz_corpus/; fuzzing itself is scripts/fuzz.sh, clang only).
+set(FHDRL_FUZZ_TARGETS map_loader safetensors exploration_config training_config)
+set(fuzz_sources ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_corpus/fuzz_corpus_test.cpp)
+foreach(name ${FHDRL_FUZZ_TARGETS})
+  set(source ${PROJECT_SOURCE_DIR}/fuzz/fuzz_${name}.cpp)
+  set_source_files_properties(${source} PROPERTIES COMPILE_DEFINITIONS LLVMFuzzerTestOneInput=fuzz_${name})
+  list(APPEND fuzz_sources ${source})
+endforeach()
+add_executable(fhdrl_fuzz_corpus_tests ${fuzz_sources})
+target_compile_definitions(fhdrl_fuzz_corpus_tests PRIVATE FHDRL_FUZZ_CORPUS_DIR="${PROJECT_SOURCE_DIR}/fuzz/corpus")
+target_include_directories(fhdrl_fuzz_corpus_tests PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
+target_link_libraries(fhdrl_fuzz_corpus_tests PRIVATE fhdrl::io fhdrl::exploration fhdrl::learning
+                                                      GTest::gtest GTest::gtest_main fhdrl_warnings)
+gtest_discover_tests(fhdrl_fuzz_corpus_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
