@@ -31,7 +31,7 @@ struct TrajectoryFigure {
 cv::Mat render_trajectory(const TrajectoryFigure& figure, int scale = 0);
 
 /// Writes frames of equal size to a video file with OpenCV (mp4v for .mp4, MJPG otherwise). The
-/// frames go to a hidden file beside the path (.NAME.partial-XXXXXX.EXT) that close() renames to
+/// frames go to a hidden file beside the path (.NAME.partial-PID-N-RANDOM.EXT) that close() renames to
 /// the path, so a killed or failed run never leaves an unplayable video at the requested path.
 class VideoRecorder {
  public:
