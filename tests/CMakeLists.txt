@@ -57,3 +57,39 @@ if(NOT FHDRL_SANITIZE)
       -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
   set_tests_properties(consumer.find_package PROPERTIES LABELS slow TIMEOUT 600)
 endif()
+
+# Every example command of README.md and of each app's --help runs, with the arguments shown
+# (tests/docs/documented_commands.py; the few long runs it shortens are listed there).
+if(FHDRL_BUILD_APPS AND NOT FHDRL_SANITIZE)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    set(FHDRL_DOC_ARGS --source-dir ${PROJECT_SOURCE_DIR} --build-dir ${PROJECT_BINARY_DIR}
+                       --shared-dir ${PROJECT_SOURCE_DIR}/../shared)
+    set(FHDRL_DOC_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/docs/documented_commands.py)
+    add_test(NAME docs.readme_commands
+             COMMAND ${Python3_EXECUTABLE} ${FHDRL_DOC_SCRIPT} --readme ${PROJECT_SOURCE_DIR}/README.md ${FHDRL_DOC_ARGS})
+    set(FHDRL_DOC_TESTS docs.readme_commands)
+    foreach(app ${FHDRL_APPS})
+      add_test(NAME docs.help_examples.${app}
+               COMMAND ${Python3_EXECUTABLE} ${FHDRL_DOC_SCRIPT} --help-of ${app} ${FHDRL_DOC_ARGS})
+      list(APPEND FHDRL_DOC_TESTS docs.help_examples.${app})
+    endforeach()
+    set_tests_properties(${FHDRL_DOC_TESTS} PROPERTIES LABELS slow TIMEOUT 600)
+  endif()
+endif()
+
+# The libFuzzer targets' committed corpora, replayed through their entry points in every build
+# (tests/fuzz_corpus/; fuzzing itself is scripts/fuzz.sh, clang only).
+set(FHDRL_FUZZ_TARGETS map_loader safetensors exploration_config training_config)
+set(fuzz_sources ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_corpus/fuzz_corpus_test.cpp)
+foreach(name ${FHDRL_FUZZ_TARGETS})
+  set(source ${PROJECT_SOURCE_DIR}/fuzz/fuzz_${name}.cpp)
+  set_source_files_properties(${source} PROPERTIES COMPILE_DEFINITIONS LLVMFuzzerTestOneInput=fuzz_${name})
+  list(APPEND fuzz_sources ${source})
+endforeach()
+add_executable(fhdrl_fuzz_corpus_tests ${fuzz_sources})
+target_compile_definitions(fhdrl_fuzz_corpus_tests PRIVATE FHDRL_FUZZ_CORPUS_DIR="${PROJECT_SOURCE_DIR}/fuzz/corpus")
+target_include_directories(fhdrl_fuzz_corpus_tests PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
+target_link_libraries(fhdrl_fuzz_corpus_tests PRIVATE fhdrl::io fhdrl::exploration fhdrl::learning
+                                                      GTest::gtest GTest::gtest_main fhdrl_warnings)
+gtest_discover_tests(fhdrl_fuzz_corpus_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

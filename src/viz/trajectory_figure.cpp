@@ -6,7 +6,16 @@
 #include <opencv2/videoio.hpp>
 
 #include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <random>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 namespace fhdrl {
 namespace {
@@ -118,14 +127,48 @@ cv::Mat render_trajectory(const TrajectoryFigure& f, int scale) {
 struct VideoRecorder::Impl {
   cv::VideoWriter writer;
   cv::Size size;
+  std::string partial;  // the file being written; renamed to the requested path by close()
 };
+
+namespace {
+
+// A fresh file beside `path`, named so that it is hidden and keeps the extension OpenCV picks the
+// container by: DIR/.NAME.partial-PID-N-RANDOM.EXT. Created with 0666 so that the umask gives the
+// finished video the mode any new file gets (mkstemps would make it 0600).
+std::string partial_file_beside(const std::string& path) {
+  static std::atomic<unsigned> counter{0};
+  const std::filesystem::path p(path);
+  std::random_device entropy;
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    char suffix[64];
+    std::snprintf(suffix, sizeof suffix, ".partial-%ld-%u-%08x", static_cast<long>(::getpid()), counter++,
+                  static_cast<unsigned>(entropy()));
+    const std::string candidate =
+        (p.parent_path() / ("." + p.filename().string() + suffix + p.extension().string())).string();
+    const int fd = ::open(candidate.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd >= 0) {
+      ::close(fd);
+      return candidate;
+    }
+    if (errno != EEXIST) break;
+  }
+  throw FileError(path, std::string("cannot create a temporary video file beside it: ") + std::strerror(errno));
+}
+
+}  // namespace
 
 VideoRecorder::VideoRecorder(std::string path, double fps) : path_(std::move(path)), fps_(fps) {
   const auto dir = std::filesystem::path(path_).parent_path();
   if (!dir.empty() && !std::filesystem::is_directory(dir)) throw FileError(path_, "its directory does not exist");
+  if (std::filesystem::is_directory(path_)) throw FileError(path_, "is a directory, not a video file");
 }
 
-VideoRecorder::~VideoRecorder() { close(); }
+VideoRecorder::~VideoRecorder() {
+  if (!impl_ || impl_->partial.empty()) return;
+  // Not closed: the run failed. Drop the unfinished file instead of leaving it behind.
+  if (impl_->writer.isOpened()) impl_->writer.release();
+  ::unlink(impl_->partial.c_str());
+}
 VideoRecorder::VideoRecorder(VideoRecorder&&) noexcept = default;
 VideoRecorder& VideoRecorder::operator=(VideoRecorder&&) noexcept = default;
 
@@ -136,8 +179,11 @@ void VideoRecorder::add(const cv::Mat& frame) {
     impl_->size = cv::Size(frame.cols & ~1, frame.rows & ~1);
     const bool mp4 = path_.size() >= 4 && path_.compare(path_.size() - 4, 4, ".mp4") == 0;
     const int fourcc = mp4 ? cv::VideoWriter::fourcc('m', 'p', '4', 'v') : cv::VideoWriter::fourcc('M', 'J', 'P', 'G');
-    if (!impl_->writer.open(path_, fourcc, fps_, impl_->size)) throw FileError(path_, "OpenCV cannot open a video writer");
+    impl_->partial = partial_file_beside(path_);
+    if (!impl_->writer.open(impl_->partial, fourcc, fps_, impl_->size))
+      throw FileError(path_, "OpenCV cannot open a video writer");
   }
+  if (impl_->partial.empty()) throw FileError(path_, "the video is already closed");
   if (frame.size() == impl_->size) {
     impl_->writer.write(frame);
   } else {
@@ -149,7 +195,15 @@ void VideoRecorder::add(const cv::Mat& frame) {
 }
 
 void VideoRecorder::close() {
-  if (impl_ && impl_->writer.isOpened()) impl_->writer.release();
+  if (!impl_ || impl_->partial.empty()) return;
+  if (impl_->writer.isOpened()) impl_->writer.release();
+  const std::string partial = std::move(impl_->partial);
+  impl_->partial.clear();
+  if (std::rename(partial.c_str(), path_.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    ::unlink(partial.c_str());
+    throw FileError(path_, "cannot move the finished video into place: " + why);
+  }
 }
 
 }  // namespace fhdrl
