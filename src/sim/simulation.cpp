@@ -89,6 +89,10 @@ struct Simulation::Impl {
   // The grid with a one-cell border, (width + 2) x (height + 2), for the lidar's grid walk.
   static constexpr std::uint8_t kWalkClear = 0, kWalkSolid = 1, kWalkExit = 2;
   std::vector<std::uint8_t> walk;
+  // Per cell of `walk`: the Chebyshev distance in cells to the nearest cell that is not clear
+  // (solid or exit), capped at 255; 0 on those cells. A walk from a cell of clearance c enters only
+  // clear cells in its next c - 1 steps (each step moves one cell in x or y).
+  std::vector<std::uint8_t> clearance;
   std::vector<std::uint8_t> obstacle_free;  // cells where an obstacle centre may go
   std::size_t static_fixtures = 0;
   std::size_t solid_cells = 0;
@@ -126,6 +130,7 @@ struct Simulation::Impl {
   }
 
   void build_static(const OccupancyGrid& grid);
+  void build_clearance();
   void build_robot(const Pose2& start);
   void place_obstacles(const Pose2& start, Rng& rng);
   bool obstacle_blocked(std::size_t self, const Vec2& centre) const;
@@ -170,6 +175,23 @@ void Simulation::Impl::build_static(const OccupancyGrid& grid) {
     for (int x = 0; x < w; ++x)
       walk[static_cast<std::size_t>(y + 1) * (w + 2) + (x + 1)] =
           solid[static_cast<std::size_t>(y) * w + x] ? kWalkSolid : kWalkClear;
+  build_clearance();
+}
+
+// Two-pass chamfer transform with unit weights on all 8 neighbours: exact for the Chebyshev
+// distance. The padded border is never clear, so the inner loops need no bounds checks.
+void Simulation::Impl::build_clearance() {
+  const std::ptrdiff_t W = geometry.width + 2, H = geometry.height + 2;
+  clearance.resize(walk.size());
+  for (std::size_t i = 0; i < walk.size(); ++i) clearance[i] = walk[i] == kWalkClear ? 255 : 0;
+  auto relax = [&](std::ptrdiff_t i, std::ptrdiff_t a, std::ptrdiff_t b, std::ptrdiff_t c, std::ptrdiff_t d) {
+    const int m = std::min(std::min(clearance[i + a], clearance[i + b]), std::min(clearance[i + c], clearance[i + d]));
+    if (m + 1 < clearance[i]) clearance[i] = static_cast<std::uint8_t>(m + 1);
+  };
+  for (std::ptrdiff_t y = 1; y + 1 < H; ++y)
+    for (std::ptrdiff_t x = 1; x + 1 < W; ++x) relax(y * W + x, -1, -W - 1, -W, -W + 1);
+  for (std::ptrdiff_t y = H - 2; y >= 1; --y)
+    for (std::ptrdiff_t x = W - 2; x >= 1; --x) relax(y * W + x, 1, W + 1, W, W - 1);
 }
 
 void Simulation::Impl::build_robot(const Pose2& start) {
@@ -341,8 +363,17 @@ void Simulation::Impl::move_obstacles() {
 
 // Exact walk through the cells (Amanatides & Woo); walls are whole cells, so the first solid cell
 // entered gives the same range as a ray against the merged boxes. Metres, map frame. The padded
-// border stops every walk, so the loop needs no bounds checks, and the step is branch-free
-// because which axis comes next is close to random for oblique beams.
+// border stops every walk, so the loop needs no bounds checks.
+//
+// The walk visits the same cells and computes the same boundary parameters, addition for addition,
+// as GridRay::advance() stepping one cell at a time with a range and a cell test before and after
+// every step; it only leaves tests out where they cannot fire:
+// - from a cell of clearance c, the next c - 1 cells are clear, so those steps test nothing;
+// - the range test exit_t > t_max is left out there too: exit_t only grows along the walk, so if
+//   it passed t_max during those steps it is still past it at the next test, which returns +inf as
+//   the step-by-step walk would have, and otherwise the step-by-step walk would have gone on too.
+// `budget` (an estimate of the steps left before t_max) only keeps the untested stretches from
+// running far past the range on open maps; it has no effect on the result.
 double Simulation::Impl::static_range(const Vec2& origin, const Vec2& dir, double max_range) const {
   constexpr double inf = std::numeric_limits<double>::infinity();
   const double res = geometry.resolution;
@@ -355,16 +386,34 @@ double Simulation::Impl::static_range(const Vec2& origin, const Vec2& dir, doubl
   const std::ptrdiff_t stride = w + 2;
   std::ptrdiff_t idx = static_cast<std::ptrdiff_t>(cy + 1) * stride + (cx + 1);
   if (walk[idx] == kWalkSolid) return 0.0;
-  GridRay ray = GridRay::in_cells(px, py, dir.x(), dir.y());
+  const GridRay ray = GridRay::in_cells(px, py, dir.x(), dir.y());
   const std::ptrdiff_t step_x = ray.step_x;
   const std::ptrdiff_t step_y = ray.step_y * stride;
   const double t_max = max_range / res;
+  // GridRay::advance() adds delta * 1 to the axis it steps and delta * 0 (= +0) to the other: the
+  // same values as adding delta to the one and nothing to the other, as below.
+  double tx = ray.t_x, ty = ray.t_y;
+  const double dx = ray.delta_x, dy = ray.delta_y;
+  std::ptrdiff_t budget = 2 + static_cast<std::ptrdiff_t>((tx <= t_max ? (t_max - tx) / dx : 0.0) +
+                                                          (ty <= t_max ? (t_max - ty) / dy : 0.0));
+  std::uint8_t c = clearance[idx];  // >= 1: the start cell is clear
   while (true) {
-    const double t = ray.exit_t();
+    std::ptrdiff_t skip = std::min<std::ptrdiff_t>(c - 1, budget);
+    budget -= skip + 1;
+    for (; skip > 0; --skip) {
+      const bool along_x = tx < ty;
+      idx += along_x ? step_x : step_y;
+      tx = along_x ? tx + dx : tx;
+      ty = along_x ? ty : ty + dy;
+    }
+    const bool along_x = tx < ty;
+    const double t = along_x ? tx : ty;  // exit_t()
     if (t > t_max) return inf;
-    idx += ray.advance() ? step_x : step_y;
-    const std::uint8_t cell = walk[idx];
-    if (cell != kWalkClear) return cell == kWalkSolid ? t * res : inf;
+    idx += along_x ? step_x : step_y;
+    tx = along_x ? tx + dx : tx;
+    ty = along_x ? ty : ty + dy;
+    c = clearance[idx];
+    if (c == 0) return walk[idx] == kWalkSolid ? t * res : inf;
   }
 }
 

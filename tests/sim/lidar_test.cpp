@@ -1,11 +1,18 @@
 #include "sim/sim_test_util.hpp"
 
+#include <fhdrl/core/error.hpp>
+#include <fhdrl/core/grid_line.hpp>
+#include <fhdrl/core/rng.hpp>
 #include <fhdrl/sim/simulation.hpp>
+#include <fhdrl/sim/start_pose.hpp>
+#include <fhdrl/sim/static_geometry.hpp>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <vector>
 
 namespace fhdrl {
 namespace {
@@ -136,6 +143,108 @@ TEST(Lidar, BothPathsAgreeWithMovingObstacles) {
       EXPECT_NEAR(ra.ranges[i], rb.ranges[i], 1e-3) << i;
     }
   }
+}
+
+// The lidar's static range as the grid walk computed it before it skipped through clear cells:
+// one GridRay::advance() at a time, a range test before and a cell test after every step.
+double step_by_step_range(const OccupancyGrid& grid, bool unknown_solid, const Vec2& origin, const Vec2& dir,
+                          double max_range) {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  const GridGeometry& g = grid.geometry;
+  const double res = g.resolution;
+  const double px = (origin.x() - g.origin.x()) / res, py = (origin.y() - g.origin.y()) / res;
+  const double fx = std::floor(px), fy = std::floor(py);
+  if (!(fx >= 0.0 && fy >= 0.0 && fx < g.width && fy < g.height)) return inf;
+  auto kind = [&](Cell c) {  // 0 clear, 1 solid, 2 exit
+    if (!g.contains(c)) return unknown_solid ? 1 : 2;
+    return is_solid_cell(grid, c, unknown_solid) ? 1 : 0;
+  };
+  GridRay ray = GridRay::in_cells(px, py, dir.x(), dir.y());
+  if (kind(ray.cell) == 1) return 0.0;
+  const double t_max = max_range / res;
+  while (true) {
+    const double t = ray.exit_t();
+    if (t > t_max) return inf;
+    ray.advance();
+    const int k = kind(ray.cell);
+    if (k != 0) return k == 1 ? t * res : inf;
+  }
+}
+
+// The scan the step-by-step walk gives from the simulation's pose (no obstacles, no noise).
+std::vector<float> step_by_step_scan(const OccupancyGrid& grid, const SimConfig& cfg, const Pose2& pose) {
+  const LidarConfig& lc = cfg.lidar;
+  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
+  const Vec2 origin = pose.position() + lc.mount_x * Vec2(c, s);
+  std::vector<float> out(static_cast<std::size_t>(lc.beams));
+  for (int i = 0; i < lc.beams; ++i) {
+    const double a = 2.0 * M_PI * i / lc.beams;
+    const double bc = std::cos(a), bs = std::sin(a);
+    const Vec2 dir(c * bc - s * bs, s * bc + c * bs);
+    const double range = step_by_step_range(grid, cfg.treat_unknown_as_solid, origin, dir, lc.range_max);
+    const bool valid = range >= lc.range_min && range <= lc.range_max;
+    out[static_cast<std::size_t>(i)] = valid ? static_cast<float>(range) : LaserScan::kNoHit;
+  }
+  return out;
+}
+
+// Random rooms with boxes, single solid and unknown cells, open or closed outside, several
+// resolutions and ranges (long enough that the clearance cap of 255 cells matters): every beam of
+// every scan equals the step-by-step walk's, bit for bit.
+TEST(Lidar, GridWalkEqualsTheStepByStepWalkBitForBit) {
+  Rng rng(2024);
+  std::size_t beams = 0, hits = 0;
+  for (int world = 0; world < 24; ++world) {
+    const int w = 60 + static_cast<int>(rng.uniform_int(340)), h = 60 + static_cast<int>(rng.uniform_int(340));
+    const double res = world % 3 == 0 ? 0.05 : (world % 3 == 1 ? 0.032 : 0.1);
+    OccupancyGrid grid(GridGeometry{w, h, res, {rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0)}},
+                       OccupancyGrid::kFree);
+    const bool closed = world % 4 != 3;
+    if (closed)
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x)
+          if (x == 0 || y == 0 || x == w - 1 || y == h - 1) grid.at({x, y}) = OccupancyGrid::kOccupied;
+    const int boxes = static_cast<int>(rng.uniform_int(12));
+    for (int b = 0; b < boxes; ++b) {
+      const int x0 = static_cast<int>(rng.uniform_int(w)), y0 = static_cast<int>(rng.uniform_int(h));
+      const int bw = 1 + static_cast<int>(rng.uniform_int(30)), bh = 1 + static_cast<int>(rng.uniform_int(30));
+      for (int y = y0; y < std::min(h, y0 + bh); ++y)
+        for (int x = x0; x < std::min(w, x0 + bw); ++x) grid.at({x, y}) = OccupancyGrid::kOccupied;
+    }
+    for (int k = 0; k < w * h / 200; ++k)
+      grid.at({static_cast<int>(rng.uniform_int(w)), static_cast<int>(rng.uniform_int(h))}) =
+          k % 2 ? OccupancyGrid::kOccupied : OccupancyGrid::kUnknown;
+    SimConfig cfg;
+    cfg.treat_unknown_as_solid = closed;
+    cfg.lidar.range_max = world % 2 ? 3.5 : 40.0;
+    cfg.lidar.range_min = world % 5 == 0 ? 0.0 : 0.12;
+    cfg.lidar.mount_x = world % 3 == 2 ? -0.064 : 0.0;
+    for (int pose = 0; pose < 6; ++pose) {
+      Pose2 start;
+      try {
+        start = random_start_pose(grid, cfg.robot, rng, 0.1, closed);
+      } catch (const Error&) {
+        break;
+      }
+      start.yaw = rng.uniform(-M_PI, M_PI);
+      Simulation sim(grid, cfg, start, 1);
+      for (int k = 0; k < 3; ++k) {
+        const std::vector<float> expected = step_by_step_scan(grid, cfg, sim.pose());
+        const LaserScan& scan = sim.cast_scan();
+        ASSERT_EQ(scan.ranges.size(), expected.size());
+        for (std::size_t i = 0; i < expected.size(); ++i) {
+          ASSERT_EQ(std::memcmp(&scan.ranges[i], &expected[i], sizeof(float)), 0)
+              << "world " << world << " pose " << pose << " beam " << i << ": " << scan.ranges[i] << " vs "
+              << expected[i];
+          hits += LaserScan::is_hit(expected[i]);
+        }
+        beams += expected.size();
+        for (int j = 0; j < 7; ++j) sim.step({0.2, 0.9});
+      }
+    }
+  }
+  EXPECT_GT(beams, 100000u);
+  EXPECT_GT(hits, beams / 4);
 }
 
 TEST(Lidar, PeriodicScansAtTheLidarRate) {
