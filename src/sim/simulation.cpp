@@ -140,7 +140,9 @@ struct Simulation::Impl {
     return static_cast<std::int64_t>(std::ceil(static_cast<double>(n) * cfg.physics_hz / cfg.lidar.rate_hz - 1e-9));
   }
   double static_range(const Vec2& origin, const Vec2& dir, double max_range) const;
+  void mark_obstacle_beams(const Vec2& o, double yaw);
   void cast(LaserScan& scan);
+  std::vector<std::uint64_t> beam_obstacles;  // per beam, bit j: obstacle j may meet the beam
 };
 
 void Simulation::Impl::build_static(const OccupancyGrid& grid) {
@@ -417,6 +419,36 @@ double Simulation::Impl::static_range(const Vec2& origin, const Vec2& dir, doubl
   }
 }
 
+// Bit j of beam_obstacles[i]: beam i may pass the test of cast() against obstacle j. A beam
+// passes it only when |across| <= obstacle_bound and along >= -obstacle_bound, that is, seen from
+// an origin at distance D > 1.5 obstacle_bound from the centre, within asin(obstacle_bound / D) of
+// the centre's bearing; the marked beams are those plus one beam on either side (float error in
+// the angles is ~1e-15 rad, a beam is 2 pi / beams). Closer, every beam is marked. So every beam
+// the test would pass is marked, and cast() runs the same tests in the same order on them.
+void Simulation::Impl::mark_obstacle_beams(const Vec2& o, double yaw) {
+  const int n = cfg.lidar.beams;
+  beam_obstacles.assign(static_cast<std::size_t>(n), 0);
+  const double increment = 2.0 * M_PI / n;
+  for (std::size_t j = 0; j < obstacles.size(); ++j) {
+    const std::uint64_t bit = std::uint64_t{1} << j;
+    const b2Vec2 q = obstacles[j].body->GetPosition();
+    const Vec2 rel = Vec2(q.x, q.y) - o;
+    const double d = rel.norm();
+    if (!(d > 1.5 * obstacle_bound)) {
+      for (std::uint64_t& m : beam_obstacles) m |= bit;
+      continue;
+    }
+    const double centre = (std::atan2(rel.y(), rel.x()) - yaw) / increment;  // in beams
+    const double half = std::asin(obstacle_bound / d) / increment;
+    const long lo = static_cast<long>(std::floor(centre - half)) - 1, hi = static_cast<long>(std::ceil(centre + half)) + 1;
+    if (hi - lo + 1 >= n) {
+      for (std::uint64_t& m : beam_obstacles) m |= bit;
+      continue;
+    }
+    for (long k = lo; k <= hi; ++k) beam_obstacles[static_cast<std::size_t>(((k % n) + n) % n)] |= bit;
+  }
+}
+
 void Simulation::Impl::cast(LaserScan& scan) {
   const LidarConfig& lc = cfg.lidar;
   scan.angle_min = 0.0;
@@ -429,6 +461,9 @@ void Simulation::Impl::cast(LaserScan& scan) {
   const Vec2 origin = robot_pose.position() + lc.mount_x * Vec2(c, s);
   const b2Vec2 origin_b2 = to_box2d(origin);
   const double reach = lc.range_max;
+  const Vec2 o(origin_b2.x, origin_b2.y);
+  const bool cull = !lc.use_broadphase && !obstacles.empty() && obstacles.size() <= 64;
+  if (cull) mark_obstacle_beams(o, robot_pose.yaw);
   for (int i = 0; i < lc.beams; ++i) {
     const Vec2 dir(c * beam_cos[i] - s * beam_sin[i], s * beam_cos[i] + c * beam_sin[i]);
     const b2Vec2 end(origin_b2.x + static_cast<float>(reach * dir.x()), origin_b2.y + static_cast<float>(reach * dir.y()));
@@ -439,17 +474,23 @@ void Simulation::Impl::cast(LaserScan& scan) {
       range = hit.best < 1.0f ? hit.best * reach : std::numeric_limits<double>::infinity();
     } else {
       range = static_range(origin, dir, reach);
-      const Vec2 o(origin_b2.x, origin_b2.y);
-      for (const Obstacle& ob : obstacles) {
+      auto test = [&](const Obstacle& ob) {
         const b2Vec2 q = ob.body->GetPosition();
         const Vec2 rel = Vec2(q.x, q.y) - o;
         const double along = rel.dot(dir);
         const double across = rel.x() * dir.y() - rel.y() * dir.x();
         if (along + obstacle_bound < 0.0 || along - obstacle_bound > range || std::abs(across) > obstacle_bound)
-          continue;
+          return;
         b2RayCastInput in{origin_b2, end, 1.0f};
         b2RayCastOutput out;
         if (ob.body->GetFixtureList()->RayCast(&out, in, 0)) range = std::min(range, out.fraction * reach);
+      };
+      if (cull) {
+        // The candidates in increasing index: the same tests in the same order as below.
+        for (std::uint64_t m = beam_obstacles[static_cast<std::size_t>(i)]; m != 0; m &= m - 1)
+          test(obstacles[static_cast<std::size_t>(__builtin_ctzll(m))]);
+      } else {
+        for (const Obstacle& ob : obstacles) test(ob);
       }
     }
     if (std::isfinite(range) && lc.noise_stddev > 0.0) range += lidar_rng.normal(0.0, lc.noise_stddev);
