@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <sstream>
 
 namespace fhdrl {
@@ -20,6 +22,53 @@ const char* state_name(CellState s) {
 
 // Distance from a point to the closed square [lo, lo + 1] along one axis, in cells.
 double axis_gap(double p, double lo) { return std::max({0.0, lo - p, p - (lo + 1.0)}); }
+
+// A row offset dy blocks cell x when a solid cell of row y + dy lies within hw = half_width[dy]
+// columns of x, or, with the outside solid, when x - hw < 0 or x + hw >= w (the columns -1 and w
+// act as solid cells then), or when row y + dy is outside the grid and the outside is solid. So
+// with hd[x] the column distance from x to the nearest solid cell of its row (columns -1 and w
+// included when the outside is solid), row y + dy blocks x exactly when hd[x] <= hw. Dist holds
+// every distance up to w + 1 with one value to spare for "no solid cell in the row".
+template <typename Dist>
+void mark_footprint_free(const OccupancyGrid& grid, int reach, const std::vector<int>& half_width,
+                         bool unknown_as_solid, std::vector<std::uint8_t>& mask) {
+  const int w = grid.width(), h = grid.height();
+  constexpr long kFar = std::numeric_limits<Dist>::max();  // no solid cell in the row
+  std::vector<Dist> hd(grid.geometry.size());
+  for (int y = 0; y < h; ++y) {
+    Dist* row = &hd[static_cast<std::size_t>(y) * w];
+    long last = unknown_as_solid ? -1 : -kFar;  // nearest solid column at or left of x
+    for (int x = 0; x < w; ++x) {
+      if (is_solid_cell(grid, {x, y}, unknown_as_solid)) last = x;
+      row[x] = static_cast<Dist>(std::min<long>(x - last, kFar));
+    }
+    long next = unknown_as_solid ? w : kFar + w;  // nearest solid column at or right of x
+    for (int x = w - 1; x >= 0; --x) {
+      if (row[x] == 0) next = x;
+      row[x] = static_cast<Dist>(std::min<long>(row[x], next - x));
+    }
+  }
+  std::vector<std::uint8_t> blocked(static_cast<std::size_t>(w));
+  for (int y = 0; y < h; ++y) {
+    std::fill(blocked.begin(), blocked.end(), 0);
+    bool all = false;
+    for (int dy = -reach; dy <= reach && !all; ++dy) {
+      const int hw = half_width[dy + reach];
+      if (hw < 0) continue;
+      const int yy = y + dy;
+      if (yy < 0 || yy >= h) {
+        all = unknown_as_solid;
+        continue;
+      }
+      // Distances are <= w + 1 < kFar or kFar itself, so capping hw below kFar changes nothing.
+      const Dist limit = static_cast<Dist>(std::min<long>(hw, kFar - 1));
+      const Dist* row = &hd[static_cast<std::size_t>(yy) * w];
+      for (int x = 0; x < w; ++x) blocked[x] |= static_cast<std::uint8_t>(row[x] <= limit);
+    }
+    std::uint8_t* out = &mask[static_cast<std::size_t>(y) * w];
+    for (int x = 0; x < w; ++x) out[x] = all ? 0 : static_cast<std::uint8_t>(blocked[x] ^ 1);
+  }
+}
 
 }  // namespace
 
@@ -84,30 +133,10 @@ void footprint_free_mask(const OccupancyGrid& grid, double radius_m, bool unknow
     while (std::max(0.0, dx + 0.5) < span) ++dx;  // square at dx+1 starts dx+0.5 from the centre
     half_width[dy + reach] = dx;
   }
-  // Prefix counts of solid cells per row make each (row offset, cell) test O(1).
-  std::vector<int> prefix(static_cast<std::size_t>(w + 1) * h, 0);
-  for (int y = 0; y < h; ++y) {
-    int* p = &prefix[static_cast<std::size_t>(y) * (w + 1)];
-    for (int x = 0; x < w; ++x) p[x + 1] = p[x] + (is_solid_cell(grid, {x, y}, unknown_as_solid) ? 1 : 0);
-  }
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      bool blocked = false;
-      for (int dy = -reach; dy <= reach && !blocked; ++dy) {
-        const int hw = half_width[dy + reach];
-        if (hw < 0) continue;
-        const int yy = y + dy;
-        const bool off_x = x - hw < 0 || x + hw >= w;
-        if (yy < 0 || yy >= h || off_x) {
-          if (unknown_as_solid) blocked = true;
-          if (yy < 0 || yy >= h) continue;
-        }
-        const int* p = &prefix[static_cast<std::size_t>(yy) * (w + 1)];
-        blocked = blocked || p[std::min(x + hw, w - 1) + 1] - p[std::max(x - hw, 0)] > 0;
-      }
-      mask[grid.geometry.index({x, y})] = blocked ? 0 : 1;
-    }
-  }
+  if (w < 0xFFFE)
+    mark_footprint_free<std::uint16_t>(grid, reach, half_width, unknown_as_solid, mask);
+  else
+    mark_footprint_free<std::uint32_t>(grid, reach, half_width, unknown_as_solid, mask);
 }
 
 Pose2 random_start_pose(const OccupancyGrid& grid, const RobotDescription& robot, Rng& rng, double clearance_m,

@@ -2,12 +2,16 @@
 
 #include <fhdrl/core/ascii_grid.hpp>
 #include <fhdrl/core/error.hpp>
+#include <fhdrl/core/rng.hpp>
 #include <fhdrl/sim/simulation.hpp>
 #include <fhdrl/sim/start_pose.hpp>
+#include <fhdrl/sim/static_geometry.hpp>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace fhdrl {
 namespace {
@@ -94,6 +98,68 @@ TEST(FootprintFreeMask, AgreesWithPoseIsFreeAtCellCentres) {
       const Vec2 c = grid.geometry.center(grid.geometry.cell(i));
       EXPECT_EQ(mask[i] != 0, pose_is_free(grid, {c.x(), c.y(), 0.0}, robot, 0.01, unknown_solid)) << i;
     }
+  }
+}
+
+// footprint_free_mask as it was computed before the row-distance version: every (row offset,
+// cell) pair tested with prefix counts of solid cells.
+std::vector<std::uint8_t> prefix_count_mask(const OccupancyGrid& grid, double radius_m, bool unknown_as_solid) {
+  const int w = grid.width(), h = grid.height();
+  std::vector<std::uint8_t> mask(grid.geometry.size(), 0);
+  const double rho = radius_m / grid.geometry.resolution;
+  const int reach = static_cast<int>(std::ceil(rho + 0.5));
+  std::vector<int> half_width(2 * reach + 1, -1);
+  for (int dy = -reach; dy <= reach; ++dy) {
+    const double ey = std::max(0.0, std::abs(dy) - 0.5);
+    if (ey >= rho) continue;
+    const double span = std::sqrt(rho * rho - ey * ey);
+    int dx = 0;
+    while (std::max(0.0, dx + 0.5) < span) ++dx;
+    half_width[dy + reach] = dx;
+  }
+  std::vector<int> prefix(static_cast<std::size_t>(w + 1) * h, 0);
+  for (int y = 0; y < h; ++y) {
+    int* p = &prefix[static_cast<std::size_t>(y) * (w + 1)];
+    for (int x = 0; x < w; ++x) p[x + 1] = p[x] + (is_solid_cell(grid, {x, y}, unknown_as_solid) ? 1 : 0);
+  }
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      bool blocked = false;
+      for (int dy = -reach; dy <= reach && !blocked; ++dy) {
+        const int hw = half_width[dy + reach];
+        if (hw < 0) continue;
+        const int yy = y + dy;
+        const bool off_x = x - hw < 0 || x + hw >= w;
+        if (yy < 0 || yy >= h || off_x) {
+          if (unknown_as_solid) blocked = true;
+          if (yy < 0 || yy >= h) continue;
+        }
+        const int* p = &prefix[static_cast<std::size_t>(yy) * (w + 1)];
+        blocked = blocked || p[std::min(x + hw, w - 1) + 1] - p[std::max(x - hw, 0)] > 0;
+      }
+      mask[grid.geometry.index({x, y})] = blocked ? 0 : 1;
+    }
+  return mask;
+}
+
+TEST(FootprintFreeMask, EqualsThePrefixCountMaskOnRandomGrids) {
+  Rng rng(77);
+  for (int k = 0; k < 40; ++k) {
+    const int w = 1 + static_cast<int>(rng.uniform_int(90)), h = 1 + static_cast<int>(rng.uniform_int(90));
+    OccupancyGrid grid(GridGeometry{w, h, 0.05, {0.0, 0.0}}, OccupancyGrid::kFree);
+    const double density = rng.uniform(0.0, 0.08);
+    for (std::int8_t& v : grid.data) {
+      const double u = rng.uniform();
+      if (u < density) v = OccupancyGrid::kOccupied;
+      else if (u < 1.5 * density) v = OccupancyGrid::kUnknown;
+    }
+    for (bool unknown_solid : {true, false})
+      for (double radius : {0.0, 0.01, 0.07, 0.2, 0.36, 1.3}) {
+        std::vector<std::uint8_t> mask{9, 9};
+        footprint_free_mask(grid, radius, unknown_solid, mask);
+        ASSERT_EQ(mask, prefix_count_mask(grid, radius, unknown_solid))
+            << "grid " << k << " (" << w << " x " << h << "), radius " << radius << ", unknown solid " << unknown_solid;
+      }
   }
 }
 
