@@ -332,6 +332,8 @@ void Simulation::Impl::move_obstacles() {
           if (v.dot(n) < 0.0) v -= 2.0 * v.dot(n) * n;
         }
       }
+      // Nothing moves during this loop but velocities, so a test repeated for the same v gives the
+      // same answer: only a reflected v is tested again.
       if (obstacle_blocked(i, c + v * dt)) {
         if (!obstacle_blocked(i, c + Vec2(-v.x(), v.y()) * dt)) {
           v.x() = -v.x();
@@ -340,10 +342,12 @@ void Simulation::Impl::move_obstacles() {
         } else {
           v = -v;
         }
+        ob.velocity = v;
+        // Boxed in on every side: wait a step rather than pass through.
+        if (obstacle_blocked(i, c + v * dt)) v.setZero();
+      } else {
+        ob.velocity = v;
       }
-      ob.velocity = v;
-      // Boxed in on every side: wait a step rather than pass through.
-      if (obstacle_blocked(i, c + v * dt)) v.setZero();
     } else {
       Vec2 to_target = ob.waypoints[ob.target] - c;
       const bool new_contact = obstacle_touching[i] && !ob.was_touching;
