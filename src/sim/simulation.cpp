@@ -90,7 +90,7 @@ struct Simulation::Impl {
   static constexpr std::uint8_t kWalkClear = 0, kWalkSolid = 1, kWalkExit = 2;
   std::vector<std::uint8_t> walk;
   // Per cell of `walk`: the Chebyshev distance in cells to the nearest cell that is not clear
-  // (solid or exit), capped at 255; 0 on those cells. A walk from a cell of clearance c enters only
+  // (solid or exit), capped at 254; 0 on those cells. A walk from a cell of clearance c enters only
   // clear cells in its next c - 1 steps (each step moves one cell in x or y).
   std::vector<std::uint8_t> clearance;
   std::vector<std::uint8_t> obstacle_free;  // cells where an obstacle centre may go
@@ -181,19 +181,30 @@ void Simulation::Impl::build_static(const OccupancyGrid& grid) {
 }
 
 // Two-pass chamfer transform with unit weights on all 8 neighbours: exact for the Chebyshev
-// distance. The padded border is never clear, so the inner loops need no bounds checks.
+// distance. The padded border is never clear, so the inner loops need no bounds checks. Each pass
+// takes a row's three neighbours in the previous row first (independent per cell: vectorised),
+// then its neighbour in the same row in scan order, which is the same minimum as the textbook
+// cell-by-cell pass. Clear cells start at 254 so that "+ 1" never leaves the byte.
 void Simulation::Impl::build_clearance() {
   const std::ptrdiff_t W = geometry.width + 2, H = geometry.height + 2;
   clearance.resize(walk.size());
-  for (std::size_t i = 0; i < walk.size(); ++i) clearance[i] = walk[i] == kWalkClear ? 255 : 0;
-  auto relax = [&](std::ptrdiff_t i, std::ptrdiff_t a, std::ptrdiff_t b, std::ptrdiff_t c, std::ptrdiff_t d) {
-    const int m = std::min(std::min(clearance[i + a], clearance[i + b]), std::min(clearance[i + c], clearance[i + d]));
-    if (m + 1 < clearance[i]) clearance[i] = static_cast<std::uint8_t>(m + 1);
+  for (std::size_t i = 0; i < walk.size(); ++i) clearance[i] = walk[i] == kWalkClear ? 254 : 0;
+  auto from_row = [&](std::uint8_t* row, const std::uint8_t* other) {
+    for (std::ptrdiff_t x = 1; x + 1 < W; ++x) {
+      const std::uint8_t m = std::min(std::min(other[x - 1], other[x]), other[x + 1]);
+      row[x] = std::min<std::uint8_t>(row[x], static_cast<std::uint8_t>(m + 1));
+    }
   };
-  for (std::ptrdiff_t y = 1; y + 1 < H; ++y)
-    for (std::ptrdiff_t x = 1; x + 1 < W; ++x) relax(y * W + x, -1, -W - 1, -W, -W + 1);
-  for (std::ptrdiff_t y = H - 2; y >= 1; --y)
-    for (std::ptrdiff_t x = W - 2; x >= 1; --x) relax(y * W + x, 1, W + 1, W, W - 1);
+  for (std::ptrdiff_t y = 1; y + 1 < H; ++y) {
+    std::uint8_t* row = &clearance[static_cast<std::size_t>(y * W)];
+    from_row(row, row - W);
+    for (std::ptrdiff_t x = 1; x + 1 < W; ++x) row[x] = std::min<std::uint8_t>(row[x], row[x - 1] + 1);
+  }
+  for (std::ptrdiff_t y = H - 2; y >= 1; --y) {
+    std::uint8_t* row = &clearance[static_cast<std::size_t>(y * W)];
+    from_row(row, row + W);
+    for (std::ptrdiff_t x = W - 2; x >= 1; --x) row[x] = std::min<std::uint8_t>(row[x], row[x + 1] + 1);
+  }
 }
 
 void Simulation::Impl::build_robot(const Pose2& start) {
