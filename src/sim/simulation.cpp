@@ -411,8 +411,9 @@ double Simulation::Impl::static_range(const Vec2& origin, const Vec2& dir, doubl
   // same values as adding delta to the one and nothing to the other, as below.
   double tx = ray.t_x, ty = ray.t_y;
   const double dx = ray.delta_x, dy = ray.delta_y;
-  std::ptrdiff_t budget = 2 + static_cast<std::ptrdiff_t>((tx <= t_max ? (t_max - tx) / dx : 0.0) +
-                                                          (ty <= t_max ? (t_max - ty) / dy : 0.0));
+  // (capped: a huge range_max must not overflow the conversion; the padded border ends the walk)
+  std::ptrdiff_t budget = 2 + static_cast<std::ptrdiff_t>(std::min(
+                                  1e15, (tx <= t_max ? (t_max - tx) / dx : 0.0) + (ty <= t_max ? (t_max - ty) / dy : 0.0)));
   std::uint8_t c = clearance[idx];  // >= 1: the start cell is clear
   while (true) {
     std::ptrdiff_t skip = std::min<std::ptrdiff_t>(c - 1, budget);

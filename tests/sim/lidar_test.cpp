@@ -189,7 +189,7 @@ std::vector<float> step_by_step_scan(const OccupancyGrid& grid, const SimConfig&
 }
 
 // Random rooms with boxes, single solid and unknown cells, open or closed outside, several
-// resolutions and ranges (long enough that the clearance cap of 255 cells matters): every beam of
+// resolutions and ranges (long enough that the clearance cap matters, and one without a limit): every beam of
 // every scan equals the step-by-step walk's, bit for bit.
 TEST(Lidar, GridWalkEqualsTheStepByStepWalkBitForBit) {
   Rng rng(2024);
@@ -216,7 +216,7 @@ TEST(Lidar, GridWalkEqualsTheStepByStepWalkBitForBit) {
           k % 2 ? OccupancyGrid::kOccupied : OccupancyGrid::kUnknown;
     SimConfig cfg;
     cfg.treat_unknown_as_solid = closed;
-    cfg.lidar.range_max = world % 2 ? 3.5 : 40.0;
+    cfg.lidar.range_max = world % 2 ? 3.5 : (world % 8 == 4 ? 1e300 : 40.0);
     cfg.lidar.range_min = world % 5 == 0 ? 0.0 : 0.12;
     cfg.lidar.mount_x = world % 3 == 2 ? -0.064 : 0.0;
     for (int pose = 0; pose < 6; ++pose) {
