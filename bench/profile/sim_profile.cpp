@@ -1,6 +1,8 @@
 // A fixed amount of simulator work for instruction-count profiles (valgrind --tool=callgrind), which
 // Google Benchmark's time-based iteration counts cannot give:
 //   fhdrl_sim_profile navenv N     N actions of BM_NavEnvStep's loop (resets included, as in training)
+//   fhdrl_sim_profile navenv-random N  the same with uniform random actions in [-1, 1]^2, as
+//                                  python/benchmarks/local_nav_throughput.py steps LocalNav-v0
 //   fhdrl_sim_profile simsecond N  N simulated seconds of BM_SimSecond/0 (sim + mapper, willow_full)
 // Prints a hash of what it computed, so two builds can be checked for the same results too.
 #include <fhdrl/core/rng.hpp>
@@ -33,19 +35,23 @@ struct Hash {
 int main(int argc, char** argv) {
   using namespace fhdrl;
   if (argc != 3) {
-    std::fprintf(stderr, "usage: %s navenv|simsecond N\n", argv[0]);
+    std::fprintf(stderr, "usage: %s navenv|navenv-random|simsecond N\n", argv[0]);
     return 1;
   }
   const std::string mode = argv[1];
   const long n = std::atol(argv[2]);
   Hash hash;
-  if (mode == "navenv") {
+  if (mode == "navenv" || mode == "navenv-random") {
+    const bool random = mode == "navenv-random";
     NavEnv env{NavEnvConfig{}};
     std::uint64_t episode = 0;
     const float* obs = env.reset(training_episode_seed(1, episode));
-    const float action[2] = {0.0f, 0.3f};
+    float action[2] = {0.0f, 0.3f};
+    Rng actions(5);
     long resets = 0;
     for (long k = 0; k < n; ++k) {
+      if (random)
+        for (float& a : action) a = static_cast<float>(actions.uniform(-1.0, 1.0));
       const NavStep s = env.step(action);
       hash.add(s.obs, sizeof(float) * 28);
       hash.add(&s.reward, sizeof s.reward);
@@ -55,7 +61,8 @@ int main(int argc, char** argv) {
         ++resets;
       }
     }
-    std::printf("navenv %ld actions, %ld resets, hash %016llx\n", n, resets, static_cast<unsigned long long>(hash.h));
+    std::printf("%s %ld actions, %ld resets, hash %016llx\n", mode.c_str(), n, resets,
+                static_cast<unsigned long long>(hash.h));
   } else if (mode == "simsecond") {
     const std::string path = std::string(FHDRL_SHARED_MAPS) + "/willow_full.yaml";
     if (!std::filesystem::exists(path)) {
