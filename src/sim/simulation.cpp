@@ -182,7 +182,7 @@ void Simulation::Impl::build_static(const OccupancyGrid& grid) {
 
 // Two-pass chamfer transform with unit weights on all 8 neighbours: exact for the Chebyshev
 // distance. The padded border is never clear, so the inner loops need no bounds checks. Each pass
-// takes a row's three neighbours in the previous row first (independent per cell: vectorised),
+// takes a row's three neighbours in the previous row first (independent per cell: vectorisable),
 // then its neighbour in the same row in scan order, which is the same minimum as the textbook
 // cell-by-cell pass. Clear cells start at 254 so that "+ 1" never leaves the byte.
 void Simulation::Impl::build_clearance() {
