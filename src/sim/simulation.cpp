@@ -89,6 +89,10 @@ struct Simulation::Impl {
   // The grid with a one-cell border, (width + 2) x (height + 2), for the lidar's grid walk.
   static constexpr std::uint8_t kWalkClear = 0, kWalkSolid = 1, kWalkExit = 2;
   std::vector<std::uint8_t> walk;
+  // Per cell of `walk`: the Chebyshev distance in cells to the nearest cell that is not clear
+  // (solid or exit), capped at 254; 0 on those cells. A walk from a cell of clearance c enters only
+  // clear cells in its next c - 1 steps (each step moves one cell in x or y).
+  std::vector<std::uint8_t> clearance;
   std::vector<std::uint8_t> obstacle_free;  // cells where an obstacle centre may go
   std::size_t static_fixtures = 0;
   std::size_t solid_cells = 0;
@@ -126,6 +130,7 @@ struct Simulation::Impl {
   }
 
   void build_static(const OccupancyGrid& grid);
+  void build_clearance();
   void build_robot(const Pose2& start);
   void place_obstacles(const Pose2& start, Rng& rng);
   bool obstacle_blocked(std::size_t self, const Vec2& centre) const;
@@ -135,7 +140,9 @@ struct Simulation::Impl {
     return static_cast<std::int64_t>(std::ceil(static_cast<double>(n) * cfg.physics_hz / cfg.lidar.rate_hz - 1e-9));
   }
   double static_range(const Vec2& origin, const Vec2& dir, double max_range) const;
+  void mark_obstacle_beams(const Vec2& o, double yaw);
   void cast(LaserScan& scan);
+  std::vector<std::uint64_t> beam_obstacles;  // per beam, bit j: obstacle j may meet the beam
 };
 
 void Simulation::Impl::build_static(const OccupancyGrid& grid) {
@@ -170,6 +177,34 @@ void Simulation::Impl::build_static(const OccupancyGrid& grid) {
     for (int x = 0; x < w; ++x)
       walk[static_cast<std::size_t>(y + 1) * (w + 2) + (x + 1)] =
           solid[static_cast<std::size_t>(y) * w + x] ? kWalkSolid : kWalkClear;
+  build_clearance();
+}
+
+// Two-pass chamfer transform with unit weights on all 8 neighbours: exact for the Chebyshev
+// distance. The padded border is never clear, so the inner loops need no bounds checks. Each pass
+// takes a row's three neighbours in the previous row first (independent per cell: vectorisable),
+// then its neighbour in the same row in scan order, which is the same minimum as the textbook
+// cell-by-cell pass. Clear cells start at 254 so that "+ 1" never leaves the byte.
+void Simulation::Impl::build_clearance() {
+  const std::ptrdiff_t W = geometry.width + 2, H = geometry.height + 2;
+  clearance.resize(walk.size());
+  for (std::size_t i = 0; i < walk.size(); ++i) clearance[i] = walk[i] == kWalkClear ? 254 : 0;
+  auto from_row = [&](std::uint8_t* row, const std::uint8_t* other) {
+    for (std::ptrdiff_t x = 1; x + 1 < W; ++x) {
+      const std::uint8_t m = std::min(std::min(other[x - 1], other[x]), other[x + 1]);
+      row[x] = std::min<std::uint8_t>(row[x], static_cast<std::uint8_t>(m + 1));
+    }
+  };
+  for (std::ptrdiff_t y = 1; y + 1 < H; ++y) {
+    std::uint8_t* row = &clearance[static_cast<std::size_t>(y * W)];
+    from_row(row, row - W);
+    for (std::ptrdiff_t x = 1; x + 1 < W; ++x) row[x] = std::min<std::uint8_t>(row[x], row[x - 1] + 1);
+  }
+  for (std::ptrdiff_t y = H - 2; y >= 1; --y) {
+    std::uint8_t* row = &clearance[static_cast<std::size_t>(y * W)];
+    from_row(row, row + W);
+    for (std::ptrdiff_t x = W - 2; x >= 1; --x) row[x] = std::min<std::uint8_t>(row[x], row[x + 1] + 1);
+  }
 }
 
 void Simulation::Impl::build_robot(const Pose2& start) {
@@ -308,6 +343,8 @@ void Simulation::Impl::move_obstacles() {
           if (v.dot(n) < 0.0) v -= 2.0 * v.dot(n) * n;
         }
       }
+      // Nothing moves during this loop but velocities, so a test repeated for the same v gives the
+      // same answer: only a reflected v is tested again.
       if (obstacle_blocked(i, c + v * dt)) {
         if (!obstacle_blocked(i, c + Vec2(-v.x(), v.y()) * dt)) {
           v.x() = -v.x();
@@ -316,10 +353,12 @@ void Simulation::Impl::move_obstacles() {
         } else {
           v = -v;
         }
+        ob.velocity = v;
+        // Boxed in on every side: wait a step rather than pass through.
+        if (obstacle_blocked(i, c + v * dt)) v.setZero();
+      } else {
+        ob.velocity = v;
       }
-      ob.velocity = v;
-      // Boxed in on every side: wait a step rather than pass through.
-      if (obstacle_blocked(i, c + v * dt)) v.setZero();
     } else {
       Vec2 to_target = ob.waypoints[ob.target] - c;
       const bool new_contact = obstacle_touching[i] && !ob.was_touching;
@@ -341,8 +380,17 @@ void Simulation::Impl::move_obstacles() {
 
 // Exact walk through the cells (Amanatides & Woo); walls are whole cells, so the first solid cell
 // entered gives the same range as a ray against the merged boxes. Metres, map frame. The padded
-// border stops every walk, so the loop needs no bounds checks, and the step is branch-free
-// because which axis comes next is close to random for oblique beams.
+// border stops every walk, so the loop needs no bounds checks.
+//
+// The walk visits the same cells and computes the same boundary parameters, addition for addition,
+// as GridRay::advance() stepping one cell at a time with a range and a cell test before and after
+// every step; it only leaves tests out where they cannot fire:
+// - from a cell of clearance c, the next c - 1 cells are clear, so those steps test nothing;
+// - the range test exit_t > t_max is left out there too: exit_t only grows along the walk, so if
+//   it passed t_max during those steps it is still past it at the next test, which returns +inf as
+//   the step-by-step walk would have, and otherwise the step-by-step walk would have gone on too.
+// `budget` (an estimate of the steps left before t_max) only keeps the untested stretches from
+// running far past the range on open maps; it has no effect on the result.
 double Simulation::Impl::static_range(const Vec2& origin, const Vec2& dir, double max_range) const {
   constexpr double inf = std::numeric_limits<double>::infinity();
   const double res = geometry.resolution;
@@ -355,16 +403,65 @@ double Simulation::Impl::static_range(const Vec2& origin, const Vec2& dir, doubl
   const std::ptrdiff_t stride = w + 2;
   std::ptrdiff_t idx = static_cast<std::ptrdiff_t>(cy + 1) * stride + (cx + 1);
   if (walk[idx] == kWalkSolid) return 0.0;
-  GridRay ray = GridRay::in_cells(px, py, dir.x(), dir.y());
+  const GridRay ray = GridRay::in_cells(px, py, dir.x(), dir.y());
   const std::ptrdiff_t step_x = ray.step_x;
   const std::ptrdiff_t step_y = ray.step_y * stride;
   const double t_max = max_range / res;
+  // GridRay::advance() adds delta * 1 to the axis it steps and delta * 0 (= +0) to the other: the
+  // same values as adding delta to the one and nothing to the other, as below.
+  double tx = ray.t_x, ty = ray.t_y;
+  const double dx = ray.delta_x, dy = ray.delta_y;
+  // (capped: a huge range_max must not overflow the conversion; the padded border ends the walk)
+  std::ptrdiff_t budget = 2 + static_cast<std::ptrdiff_t>(std::min(
+                                  1e15, (tx <= t_max ? (t_max - tx) / dx : 0.0) + (ty <= t_max ? (t_max - ty) / dy : 0.0)));
+  std::uint8_t c = clearance[idx];  // >= 1: the start cell is clear
   while (true) {
-    const double t = ray.exit_t();
+    std::ptrdiff_t skip = std::min<std::ptrdiff_t>(c - 1, budget);
+    budget -= skip + 1;
+    for (; skip > 0; --skip) {
+      const bool along_x = tx < ty;
+      idx += along_x ? step_x : step_y;
+      tx = along_x ? tx + dx : tx;
+      ty = along_x ? ty : ty + dy;
+    }
+    const bool along_x = tx < ty;
+    const double t = along_x ? tx : ty;  // exit_t()
     if (t > t_max) return inf;
-    idx += ray.advance() ? step_x : step_y;
-    const std::uint8_t cell = walk[idx];
-    if (cell != kWalkClear) return cell == kWalkSolid ? t * res : inf;
+    idx += along_x ? step_x : step_y;
+    tx = along_x ? tx + dx : tx;
+    ty = along_x ? ty : ty + dy;
+    c = clearance[idx];
+    if (c == 0) return walk[idx] == kWalkSolid ? t * res : inf;
+  }
+}
+
+// Bit j of beam_obstacles[i]: beam i may pass the test of cast() against obstacle j. A beam
+// passes it only when |across| <= obstacle_bound and along >= -obstacle_bound, that is, seen from
+// an origin at distance D > 1.5 obstacle_bound from the centre, within asin(obstacle_bound / D) of
+// the centre's bearing; the marked beams are those plus one beam on either side (float error in
+// the angles is ~1e-15 rad, a beam is 2 pi / beams). Closer, every beam is marked. So every beam
+// the test would pass is marked, and cast() runs the same tests in the same order on them.
+void Simulation::Impl::mark_obstacle_beams(const Vec2& o, double yaw) {
+  const int n = cfg.lidar.beams;
+  beam_obstacles.assign(static_cast<std::size_t>(n), 0);
+  const double increment = 2.0 * M_PI / n;
+  for (std::size_t j = 0; j < obstacles.size(); ++j) {
+    const std::uint64_t bit = std::uint64_t{1} << j;
+    const b2Vec2 q = obstacles[j].body->GetPosition();
+    const Vec2 rel = Vec2(q.x, q.y) - o;
+    const double d = rel.norm();
+    if (!(d > 1.5 * obstacle_bound)) {
+      for (std::uint64_t& m : beam_obstacles) m |= bit;
+      continue;
+    }
+    const double centre = (std::atan2(rel.y(), rel.x()) - yaw) / increment;  // in beams
+    const double half = std::asin(obstacle_bound / d) / increment;
+    const long lo = static_cast<long>(std::floor(centre - half)) - 1, hi = static_cast<long>(std::ceil(centre + half)) + 1;
+    if (hi - lo + 1 >= n) {
+      for (std::uint64_t& m : beam_obstacles) m |= bit;
+      continue;
+    }
+    for (long k = lo; k <= hi; ++k) beam_obstacles[static_cast<std::size_t>(((k % n) + n) % n)] |= bit;
   }
 }
 
@@ -380,6 +477,9 @@ void Simulation::Impl::cast(LaserScan& scan) {
   const Vec2 origin = robot_pose.position() + lc.mount_x * Vec2(c, s);
   const b2Vec2 origin_b2 = to_box2d(origin);
   const double reach = lc.range_max;
+  const Vec2 o(origin_b2.x, origin_b2.y);
+  const bool cull = !lc.use_broadphase && !obstacles.empty() && obstacles.size() <= 64;
+  if (cull) mark_obstacle_beams(o, robot_pose.yaw);
   for (int i = 0; i < lc.beams; ++i) {
     const Vec2 dir(c * beam_cos[i] - s * beam_sin[i], s * beam_cos[i] + c * beam_sin[i]);
     const b2Vec2 end(origin_b2.x + static_cast<float>(reach * dir.x()), origin_b2.y + static_cast<float>(reach * dir.y()));
@@ -390,17 +490,23 @@ void Simulation::Impl::cast(LaserScan& scan) {
       range = hit.best < 1.0f ? hit.best * reach : std::numeric_limits<double>::infinity();
     } else {
       range = static_range(origin, dir, reach);
-      const Vec2 o(origin_b2.x, origin_b2.y);
-      for (const Obstacle& ob : obstacles) {
+      auto test = [&](const Obstacle& ob) {
         const b2Vec2 q = ob.body->GetPosition();
         const Vec2 rel = Vec2(q.x, q.y) - o;
         const double along = rel.dot(dir);
         const double across = rel.x() * dir.y() - rel.y() * dir.x();
         if (along + obstacle_bound < 0.0 || along - obstacle_bound > range || std::abs(across) > obstacle_bound)
-          continue;
+          return;
         b2RayCastInput in{origin_b2, end, 1.0f};
         b2RayCastOutput out;
         if (ob.body->GetFixtureList()->RayCast(&out, in, 0)) range = std::min(range, out.fraction * reach);
+      };
+      if (cull) {
+        // The candidates in increasing index: the same tests in the same order as below.
+        for (std::uint64_t m = beam_obstacles[static_cast<std::size_t>(i)]; m != 0; m &= m - 1)
+          test(obstacles[static_cast<std::size_t>(__builtin_ctzll(m))]);
+      } else {
+        for (const Obstacle& ob : obstacles) test(ob);
       }
     }
     if (std::isfinite(range) && lc.noise_stddev > 0.0) range += lidar_rng.normal(0.0, lc.noise_stddev);
