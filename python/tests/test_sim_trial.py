@@ -55,3 +55,20 @@ def test_trial_equals_fhdrl_explore(scenario1, build_dir, tmp_path):
     assert summary["completed"] == trial.result.completed
     assert summary["time_s"] == pytest.approx(trial.result.time_s, abs=1e-6)
     assert summary["distance_m"] == pytest.approx(trial.result.distance_m, abs=1e-3)
+
+
+def test_why_it_ended_and_the_return_home(scenario1):
+    config = fhdrl.exploration_config(overrides={"heuristic.selector": "nf", "loop.return_to_start": True})
+    grid = fhdrl.load_map(scenario1).grid
+    start = fhdrl.default_start_pose(grid, config, 1)
+    trial = fhdrl.ExplorationTrial(grid, config, start, 1)
+    trial.run()
+    r = trial.result
+    assert r.completed and r.end_reason in ("no_frontiers", "unreachable_frontiers")
+    assert "completed" in r.end_explanation
+    fates = {fate for (_x, _y, _length, _cells, fate) in r.remaining_frontiers}
+    assert fates <= {"no_path", "blocked_by_moving_obstacle", "below_minimum_size", "wall_interior"}
+    attempted, reached, time_s, distance_m = r.return_home
+    assert attempted and reached and time_s > 0.0 and distance_m > 0.0
+    assert np.hypot(trial.pose.x - start.x, trial.pose.y - start.y) < 0.3
+    assert trial.time == pytest.approx(r.time_s + time_s)
