@@ -91,7 +91,6 @@ struct ExplorationTrial::Impl {
   std::vector<std::pair<Vec2, double>> preempted;  // goal points left for a better one, and when
   Pose2 home;                     // the start pose, where return_to_start drives back to
   bool returning = false;         // exploration has ended; driving back to the start pose
-  EndReason exploration_end = EndReason::Running;
 
   Impl(const OccupancyGrid& ground_truth, const ExplorationConfig& cfg, const Pose2& start, std::uint64_t seed,
        std::unique_ptr<Controller> ctrl, std::unique_ptr<FrontierSelector> chooser)
@@ -184,7 +183,6 @@ struct ExplorationTrial::Impl {
 
   // Exploration is over: records its metrics and why it ended, then either drives home or stops.
   void end_exploration(EndReason reason) {
-    exploration_end = reason;
     result.end_reason = reason;
     result.time_s = sim.time();
     result.distance_m = sim.distance_travelled();
