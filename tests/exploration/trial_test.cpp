@@ -7,6 +7,7 @@
 #include <fhdrl/scoring/frontier_selector.hpp>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cstdlib>
 #include <string>
@@ -283,6 +284,20 @@ TEST(FailureModes, StuckRobotRecoversThenBlacklistsThenEnds) {
   EXPECT_LT((r.give_ups.front().robot - Vec2(1.0, 2.0)).norm(), 0.5) << "only its recoveries moved it";
   ASSERT_EQ(r.recovery_events.size(), static_cast<std::size_t>(r.recoveries));
   EXPECT_FALSE(r.recovery_events.front().start_blocked);
+  // summary.json says the same.
+  const nlohmann::json j =
+      nlohmann::json::parse(deterministic_summary_json(r, {"two_rooms", "fh", "stuck", 1, {1.0, 2.0, 0.0}, 0.0}));
+  EXPECT_EQ(j["completed"], false);
+  EXPECT_EQ(j["end_reason"], "goals_exhausted");
+  const nlohmann::json& why = j["why_it_ended"];
+  EXPECT_EQ(why["remaining_frontiers"].size(), r.remaining_frontiers.size());
+  EXPECT_EQ(why["remaining_frontiers_by_fate"]["given_up_stalled"], stalled);
+  EXPECT_EQ(why["given_up"].size(), r.give_ups.size());
+  EXPECT_EQ(why["given_up"][0]["reason"], "given_up_stalled");
+  EXPECT_EQ(why["recoveries"].size(), r.recovery_events.size());
+  EXPECT_EQ(why["recoveries"][0]["trigger"], "no_progress");
+  EXPECT_NE(why["explanation"].get<std::string>().find("not completed"), std::string::npos);
+  EXPECT_EQ(j["return_home"]["attempted"], false);
 }
 
 // A controller that drives straight ahead whatever it sees.
