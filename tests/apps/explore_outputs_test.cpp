@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "scratch_dir.hpp"
+
 namespace fhdrl {
 namespace {
 
@@ -25,20 +27,9 @@ std::string shipped(const std::string& name) {
   return std::string(data ? data : "data") + "/maps/" + name;
 }
 
-fs::path fresh_dir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path p = fs::temp_directory_path() / ("fhdrl_explore_out_" + std::to_string(::getpid()) + "_" + info->name());
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
+fs::path fresh_dir() { return test::fresh_dir("fhdrl_explore_out"); }
 
-std::vector<std::string> names(const fs::path& dir) {
-  std::vector<std::string> n;
-  for (const auto& e : fs::directory_iterator(dir)) n.push_back(e.path().filename().string());
-  std::sort(n.begin(), n.end());
-  return n;
-}
+std::vector<std::string> names(const fs::path& dir) { return test::entry_names(dir); }
 
 TEST(ExploreOutputs, AFinishedRunWritesTheSetAndNoTemporaries) {
   const fs::path dir = fresh_dir();

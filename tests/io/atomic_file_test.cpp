@@ -11,18 +11,14 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "scratch_dir.hpp"
+
 namespace fhdrl {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path fresh_dir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path p = fs::temp_directory_path() / ("fhdrl_atomic_" + std::to_string(::getpid()) + "_" + info->name());
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
+fs::path fresh_dir() { return test::fresh_dir("fhdrl_atomic"); }
 
 std::size_t entries(const fs::path& dir) {
   std::size_t n = 0;

@@ -14,25 +14,16 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "scratch_dir.hpp"
+
 namespace fhdrl {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path fresh_dir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path p = fs::temp_directory_path() / ("fhdrl_folder_" + std::to_string(::getpid()) + "_" + info->name());
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
+fs::path fresh_dir() { return test::fresh_dir("fhdrl_folder"); }
 
-std::vector<std::string> names(const fs::path& dir) {
-  std::vector<std::string> n;
-  for (const auto& e : fs::directory_iterator(dir)) n.push_back(e.path().filename().string());
-  std::sort(n.begin(), n.end());
-  return n;
-}
+std::vector<std::string> names(const fs::path& dir) { return test::entry_names(dir); }
 
 TEST(AtomicFolder, FilesAppearOnlyAtCommitAndTogether) {
   const fs::path dir = fresh_dir();

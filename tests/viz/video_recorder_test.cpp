@@ -14,24 +14,16 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "scratch_dir.hpp"
+
 namespace fhdrl {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path fresh_dir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path p = fs::temp_directory_path() / ("fhdrl_video_" + std::to_string(::getpid()) + "_" + info->name());
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
+fs::path fresh_dir() { return test::fresh_dir("fhdrl_video"); }
 
-std::vector<std::string> names(const fs::path& dir) {
-  std::vector<std::string> n;
-  for (const auto& e : fs::directory_iterator(dir)) n.push_back(e.path().filename().string());
-  return n;
-}
+std::vector<std::string> names(const fs::path& dir) { return test::entry_names(dir); }
 
 cv::Mat frame(int i) { return cv::Mat(64, 96, CV_8UC3, cv::Scalar(i * 20 % 255, 100, 200)); }
 
