@@ -28,10 +28,14 @@ lidar:                         # LDS-01
   dropout: 0.0                 # probability a beam reads no return
   mount_x: 0.0                 # m ahead of the robot centre
   use_broadphase: false        # true: every beam through b2World::RayCast (same ranges, slower)
-odometry:                      # drift of the simulated odometry (a random walk)
-  enabled: false
+odometry:                      # drift of the simulated odometry (a random walk); with localization
+  enabled: false               # off, the robot's pose estimate is the odometry (--odometry-noise)
   translation_stddev: 0.02     # m per sqrt(m travelled)
   rotation_stddev: 0.02        # rad per sqrt(rad turned)
+localization:                  # what AMCL or SLAM leaves: estimate = truth + a bounded, slowly drifting
+  error_xy_m: 0.0              # error (Ornstein-Uhlenbeck, stddev half the bound); m, bound on |error| (0: off)
+  error_yaw_rad: 0.0           # rad, bound on the yaw error (0: off); --localization-error M,DEG
+  correlation_time_s: 20.0     # s; the mapper, planner and controller see the estimate, metrics the truth
 obstacles:
   count: 0                     # moving obstacles
   shape: cylinder              # cylinder | box

@@ -282,6 +282,7 @@ FieldTable field_table(ExplorationConfig& c) {
   FieldTable t;
   yaml_sections::add_sim_fields(t, c.sim);
   yaml_sections::add_odometry_fields(t, c.sim.odometry);
+  yaml_sections::add_localization_fields(t, c.sim.localization);
   yaml_sections::add_obstacle_fields(t, c.sim.obstacles);
   add_map_fields(t, c);
   add_heuristic_fields(t, c);

@@ -42,6 +42,13 @@ inline void add_odometry_fields(FieldTable& t, OdometryNoiseConfig& o) {
   t.add("odometry", "rotation_stddev", o.rotation_stddev);
 }
 
+/// Section localization.
+inline void add_localization_fields(FieldTable& t, LocalizationErrorConfig& l) {
+  t.add("localization", "error_xy_m", l.error_xy_m);
+  t.add("localization", "error_yaw_rad", l.error_yaw_rad);
+  t.add("localization", "correlation_time_s", l.correlation_time_s);
+}
+
 /// Section obstacles.
 inline void add_obstacle_fields(FieldTable& t, DynamicObstaclesConfig& o) {
   using Shape = DynamicObstaclesConfig::Shape;

@@ -53,6 +53,14 @@ void OdometryNoiseConfig::validate() const {
   require(non_negative(rotation_stddev), "odometry.rotation_stddev", ">= 0", rotation_stddev);
 }
 
+void LocalizationErrorConfig::validate() const {
+  require(non_negative(error_xy_m) && error_xy_m <= 1.0, "localization.error_xy_m", "in [0, 1] m", error_xy_m);
+  require(non_negative(error_yaw_rad) && error_yaw_rad <= 0.5, "localization.error_yaw_rad", "in [0, 0.5] rad",
+          error_yaw_rad);
+  require(positive(correlation_time_s) && correlation_time_s <= 1e6, "localization.correlation_time_s",
+          "in (0, 1e6] s", correlation_time_s);
+}
+
 void SimConfig::validate() const {
   require(positive(physics_hz) && physics_hz <= 10000.0, "physics_hz", "in (0, 10000] Hz", physics_hz);
   require(velocity_iterations >= 1 && velocity_iterations <= 100, "sim.velocity_iterations", "in [1, 100]",
@@ -64,6 +72,7 @@ void SimConfig::validate() const {
   require(lidar.rate_hz <= physics_hz, "lidar.rate_hz", "<= physics_hz", lidar.rate_hz);
   obstacles.validate();
   odometry.validate();
+  localization.validate();
 }
 
 }  // namespace fhdrl

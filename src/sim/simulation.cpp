@@ -25,6 +25,7 @@ constexpr std::uint64_t kPlacementStream = 1;
 constexpr std::uint64_t kMotionStream = 2;
 constexpr std::uint64_t kLidarStream = 3;
 constexpr std::uint64_t kOdometryStream = 4;
+constexpr std::uint64_t kLocalizationStream = 5;
 
 double clamp_abs(double v, double limit) { return std::clamp(v, -limit, limit); }
 
@@ -106,7 +107,7 @@ struct Simulation::Impl {
   double obstacle_half = 0.0;           // half side or radius, metres
   double obstacle_bound = 0.0;          // circumscribed radius, metres
 
-  Rng motion_rng{0}, lidar_rng{0}, odom_rng{0};
+  Rng motion_rng{0}, lidar_rng{0}, odom_rng{0}, loc_rng{0};
 
   std::int64_t steps = 0;
   std::int64_t scans_done = 0;
@@ -119,7 +120,39 @@ struct Simulation::Impl {
   Twist achieved;
   Pose2 last_pose;
   Pose2 odom;
+  Pose2 loc_error{0.0, 0.0, 0.0};  // estimate minus truth, map frame (x, y, yaw)
+  Pose2 estimate;
   double distance = 0.0;
+
+  // Clamps the localization error to its bounds: the position error's norm and the yaw error.
+  void clamp_loc_error() {
+    const LocalizationErrorConfig& lc = cfg.localization;
+    const double r = std::hypot(loc_error.x, loc_error.y);
+    if (r > lc.error_xy_m) {
+      const double k = r > 0.0 ? lc.error_xy_m / r : 0.0;
+      loc_error.x *= k;
+      loc_error.y *= k;
+    }
+    loc_error.yaw = std::clamp(loc_error.yaw, -lc.error_yaw_rad, lc.error_yaw_rad);
+  }
+  // Stationary draw (start) or one exact Ornstein-Uhlenbeck step of dt (decay = exp(-dt/tau)).
+  void draw_loc_error(double decay) {
+    const LocalizationErrorConfig& lc = cfg.localization;
+    const double kick = std::sqrt(std::max(0.0, 1.0 - decay * decay));
+    const double sxy = 0.5 * lc.error_xy_m, syaw = 0.5 * lc.error_yaw_rad;
+    loc_error.x = decay * loc_error.x + kick * loc_rng.normal(0.0, sxy);
+    loc_error.y = decay * loc_error.y + kick * loc_rng.normal(0.0, sxy);
+    loc_error.yaw = decay * loc_error.yaw + kick * loc_rng.normal(0.0, syaw);
+    clamp_loc_error();
+  }
+  // The pose the robot believes: truth plus the localization error when that is on, else the
+  // odometry (dead reckoning, drifting without bound when its noise is on; the truth when off).
+  void update_estimate() {
+    if (cfg.localization.enabled())
+      estimate = {last_pose.x + loc_error.x, last_pose.y + loc_error.y, wrap_angle(last_pose.yaw + loc_error.yaw)};
+    else
+      estimate = odom;
+  }
 
   Pose2 to_map(const b2Body* body) const {
     const b2Vec2 p = body->GetPosition();
@@ -539,6 +572,7 @@ Simulation::Simulation(const OccupancyGrid& ground_truth, const SimConfig& confi
   m.motion_rng = Rng::derive(seed, kMotionStream);
   m.lidar_rng = Rng::derive(seed, kLidarStream);
   m.odom_rng = Rng::derive(seed, kOdometryStream);
+  m.loc_rng = Rng::derive(seed, kLocalizationStream);
   m.build_static(ground_truth);
   m.build_robot(start);
   Rng placement = Rng::derive(seed, kPlacementStream);
@@ -552,6 +586,8 @@ Simulation::Simulation(const OccupancyGrid& ground_truth, const SimConfig& confi
   }
   m.last_pose = m.to_map(m.robot);
   m.odom = m.last_pose;
+  if (config.localization.enabled()) m.draw_loc_error(0.0);
+  m.update_estimate();
   m.cast(m.periodic_scan);
   m.scan_ready = true;
   m.scans_done = 1;
@@ -599,6 +635,8 @@ void Simulation::step(const Twist& requested) {
     m.odom = now;
   }
   m.last_pose = now;
+  if (m.cfg.localization.enabled()) m.draw_loc_error(std::exp(-m.dt / m.cfg.localization.correlation_time_s));
+  m.update_estimate();
 
   m.scan_ready = m.steps >= m.next_scan_step;
   if (m.scan_ready) {
@@ -622,6 +660,12 @@ Pose2 Simulation::sensor_pose() const {
   return {p.x + m * std::cos(p.yaw), p.y + m * std::sin(p.yaw), p.yaw};
 }
 Pose2 Simulation::odometry() const { return impl_->odom; }
+Pose2 Simulation::estimated_pose() const { return impl_->estimate; }
+Pose2 Simulation::estimated_sensor_pose() const {
+  const Pose2 p = impl_->estimate;
+  const double m = impl_->cfg.lidar.mount_x;
+  return {p.x + m * std::cos(p.yaw), p.y + m * std::sin(p.yaw), p.yaw};
+}
 Twist Simulation::velocity() const { return impl_->achieved; }
 Twist Simulation::limited_command() const { return impl_->command; }
 double Simulation::distance_travelled() const { return impl_->distance; }

@@ -84,7 +84,7 @@ struct ExplorationConfig {
 std::vector<std::pair<std::string, std::string>> exploration_config_fields(const ExplorationConfig& config);
 
 /// Reads a YAML file over `base`: every key present overrides the field of the same name
-/// (sections sim, robot, lidar, odometry, obstacles, mapping, inflation, frontier, heuristic,
+/// (sections sim, robot, lidar, odometry, localization, obstacles, mapping, inflation, frontier, heuristic,
 /// planner, controller, td3_controller, loop; a nested struct is a nested mapping, e.g.
 /// td3_controller.dynamic_shield.tracker). The robot section is applied first and
 /// derive_from_robot() fills what it implies, so a file that only changes the robot stays

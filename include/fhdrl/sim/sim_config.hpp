@@ -1,5 +1,6 @@
 #pragma once
-/// Configuration of the simulated world: robot, lidar, dynamic obstacles, odometry noise.
+/// Configuration of the simulated world: robot, lidar, dynamic obstacles, odometry noise,
+/// localization error.
 /// Defaults are the Turtlebot3 waffle_pi with its LDS-01 lidar (docs/design/references.md).
 #include <fhdrl/core/robot_description.hpp>
 
@@ -63,6 +64,22 @@ struct OdometryNoiseConfig {
   void validate() const;
 };
 
+/// What a localizer (AMCL, a SLAM front end) leaves: the estimated pose is the ground truth plus an
+/// error in the map frame that drifts slowly and stays bounded. Each of x, y and yaw follows its own
+/// Ornstein-Uhlenbeck process with stationary stddev half its bound and correlation time
+/// correlation_time_s, started from a stationary draw; the position error's norm is clamped to
+/// error_xy_m and the yaw error to error_yaw_rad. Off while both bounds are 0 (the default). The
+/// draws come from their own seeded stream, so turning it on shifts no other random draw.
+struct LocalizationErrorConfig {
+  double error_xy_m = 0.0;           ///< metres, bound on the position error's norm (0: none)
+  double error_yaw_rad = 0.0;        ///< radians, bound on the yaw error (0: none)
+  double correlation_time_s = 20.0;  ///< simulated seconds over which the error decorrelates
+
+  bool enabled() const { return error_xy_m > 0.0 || error_yaw_rad > 0.0; }
+  /// Throws ParameterError naming the field and value.
+  void validate() const;
+};
+
 struct SimConfig {
   double physics_hz = 100.0;         ///< fixed physics steps per simulated second
   int velocity_iterations = 4;       ///< Box2D solver iterations (few bodies, few are enough)
@@ -74,6 +91,7 @@ struct SimConfig {
   LidarConfig lidar;
   DynamicObstaclesConfig obstacles;
   OdometryNoiseConfig odometry;
+  LocalizationErrorConfig localization;
 
   /// Validates every member; throws ParameterError naming the field and value.
   void validate() const;

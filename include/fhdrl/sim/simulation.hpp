@@ -45,6 +45,12 @@ class Simulation {
   Pose2 sensor_pose() const;
   /// Odometry pose, odom frame (coincides with the map frame at the start; drifts when enabled).
   Pose2 odometry() const;
+  /// The pose the robot believes, map frame: with config().localization on, the ground truth plus
+  /// a bounded, slowly drifting error (LocalizationErrorConfig); otherwise the odometry (which is
+  /// the ground truth unless odometry noise is on). The mapper and the controller use this one.
+  Pose2 estimated_pose() const;
+  /// The estimated lidar pose, map frame (the estimated pose moved mount_x ahead).
+  Pose2 estimated_sensor_pose() const;
   /// Velocity achieved over the last step, robot frame (m/s, rad/s).
   Twist velocity() const;
   /// Command after the limits, robot frame (m/s, rad/s), as applied in the last step.
