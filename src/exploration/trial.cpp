@@ -116,7 +116,7 @@ struct ExplorationTrial::Impl {
   }
 
   void integrate_scan() {
-    mapper->integrate(sim.last_scan(), sim.sensor_pose());
+    mapper->integrate(sim.last_scan(), sim.estimated_sensor_pose());
     map_changed = map_changed.united(mapper->last_changed());
     area.track(mapper->grid(), mapper->last_changed());
     map_dirty = true;
@@ -163,6 +163,19 @@ struct ExplorationTrial::Impl {
     return lifted;
   }
 
+  // The estimate against the truth, once per control period while exploring.
+  void note_localization() {
+    const Pose2 truth_pose = sim.pose(), est = sim.estimated_pose();
+    const double exy = (est.position() - truth_pose.position()).norm();
+    const double eyaw = std::abs(wrap_angle(est.yaw - truth_pose.yaw));
+    LocalizationStats& s = result.localization;
+    ++s.samples;
+    s.mean_xy_m += (exy - s.mean_xy_m) / s.samples;
+    s.mean_yaw_rad += (eyaw - s.mean_yaw_rad) / s.samples;
+    s.max_xy_m = std::max(s.max_xy_m, exy);
+    s.max_yaw_rad = std::max(s.max_yaw_rad, eyaw);
+  }
+
   void note_collisions() {
     const int dynamic = sim.dynamic_collisions();
     const int total = sim.collisions();
@@ -189,6 +202,7 @@ struct ExplorationTrial::Impl {
     result.time_s = sim.time();
     result.distance_m = sim.distance_travelled();
     result.exploration_rate = area.tracked_rate();
+    result.map_accuracy = map_accuracy(mapper->grid(), truth);
     const bool no_reachable_left = reason == EndReason::NoFrontiers || reason == EndReason::UnreachableFrontiers;
     result.completed = no_reachable_left && result.exploration_rate >= config.loop.completion_min_rate;
     record_remaining_frontiers();
@@ -233,7 +247,7 @@ struct ExplorationTrial::Impl {
   // obstacles — whether clearing what they left behind would open a path.
   void record_remaining_frontiers() {
     refresh_costmap();
-    frontiers = detector.detect(mapper->grid(), costmap, sim.pose());
+    frontiers = detector.detect(mapper->grid(), costmap, sim.estimated_pose());
     std::vector<RemainingFrontier>& out = result.remaining_frontiers;
     out.clear();
     for (const Frontier& f : frontiers) {
@@ -272,7 +286,7 @@ struct ExplorationTrial::Impl {
         cleared.data[i] = 0;
     const Costmap cleared_costmap = inflate(cleared, config.inflation);
     FrontierDetector probe(config.frontier);
-    const std::vector<Frontier> opened = probe.detect(cleared, cleared_costmap, sim.pose());
+    const std::vector<Frontier> opened = probe.detect(cleared, cleared_costmap, sim.estimated_pose());
     for (RemainingFrontier& r : out) {
       if (r.fate != FrontierFate::NoPath) continue;
       for (const Frontier& f : opened)
@@ -366,7 +380,7 @@ struct ExplorationTrial::Impl {
   }
 
   void make_plan(double t) {
-    planner.plan(costmap, sim.pose().position(), goal->point, plan_result);
+    planner.plan(costmap, sim.estimated_pose().position(), goal->point, plan_result);
     ++result.replans;
     last_plan_time = t;
     blocked_since = -1.0;
@@ -406,7 +420,7 @@ struct ExplorationTrial::Impl {
   void select_goal(double t) {
     refresh_costmap();
     ++result.selections;
-    const Pose2 pose = sim.pose();
+    const Pose2 pose = sim.estimated_pose();
     frontiers = detector.detect(mapper->grid(), costmap, pose);
     candidates.clear();
     for (const Frontier& f : frontiers)
@@ -478,7 +492,7 @@ struct ExplorationTrial::Impl {
   }
 
   void control(double t) {
-    const ControlInput in{sim.pose(), sim.velocity(), &costmap, &sim.last_scan(), dt, t};
+    const ControlInput in{sim.estimated_pose(), sim.velocity(), &costmap, &sim.last_scan(), dt, t};
     command = {};
     if (mode == Mode::Facing) {
       face_start_yaw();
@@ -512,7 +526,7 @@ struct ExplorationTrial::Impl {
         break;
     }
     if (!goal || mode != Mode::Following) return;
-    const double remaining = remaining_length(plan, sim.pose().position());
+    const double remaining = remaining_length(plan, sim.estimated_pose().position());
     if (remaining < goal->best_remaining - config.loop.progress_distance_m) {
       goal->best_remaining = remaining;
       goal->last_progress = t;
@@ -531,7 +545,7 @@ struct ExplorationTrial::Impl {
   // At home: turns in place (braking to end on it) to the start pose's yaw, then the run ends.
   void face_start_yaw() {
     constexpr double kFacedRad = 0.05;
-    const double error = wrap_angle(home.yaw - sim.pose().yaw);
+    const double error = wrap_angle(home.yaw - sim.estimated_pose().yaw);
     if (std::abs(error) < kFacedRad) {
       end_return(true);
       return;
@@ -548,6 +562,7 @@ struct ExplorationTrial::Impl {
       if (sim.scan_ready()) integrate_scan();
       note_collisions();
     }
+    if (!returning) note_localization();
     const double t = sim.time();
     record(t);
     if (t + 1e-9 >= next_map_update) {
@@ -592,6 +607,7 @@ bool ExplorationTrial::finished() const { return impl_->done; }
 const TrialResult& ExplorationTrial::result() const { return impl_->result; }
 double ExplorationTrial::time() const { return impl_->sim.time(); }
 Pose2 ExplorationTrial::pose() const { return impl_->sim.pose(); }
+Pose2 ExplorationTrial::estimated_pose() const { return impl_->sim.estimated_pose(); }
 double ExplorationTrial::distance() const { return impl_->sim.distance_travelled(); }
 double ExplorationTrial::exploration_rate() const { return impl_->area.tracked_rate(); }
 const OccupancyGrid& ExplorationTrial::ground_truth() const { return impl_->truth; }
@@ -628,6 +644,35 @@ const char* to_string(FrontierFate fate) {
     case FrontierFate::WallInterior: return "wall_interior";
   }
   return "unknown";
+}
+
+MapAccuracy map_accuracy(const OccupancyGrid& map, const OccupancyGrid& ground_truth) {
+  require(map.geometry.width == ground_truth.geometry.width && map.geometry.height == ground_truth.geometry.height,
+          "map_accuracy.map", "the ground truth's size", map.geometry.width);
+  MapAccuracy a;
+  long long free_compared = 0, free_agree = 0, occ_compared = 0, occ_agree = 0;
+  for (std::size_t i = 0; i < map.data.size(); ++i) {
+    const CellState mine = map.state(map.geometry.cell(i));
+    if (mine == CellState::Unknown) continue;
+    ++a.known_cells;
+    const CellState real = ground_truth.state(ground_truth.geometry.cell(i));
+    if (real == CellState::Unknown) continue;
+    const bool agree = mine == real;
+    if (mine == CellState::Free) {
+      ++free_compared;
+      free_agree += agree;
+    } else {
+      ++occ_compared;
+      occ_agree += agree;
+    }
+  }
+  a.compared_cells = free_compared + occ_compared;
+  a.agreeing_cells = free_agree + occ_agree;
+  const auto pct = [](long long n, long long d) { return d > 0 ? 100.0 * static_cast<double>(n) / static_cast<double>(d) : 0.0; };
+  a.agreement_pct = pct(a.agreeing_cells, a.compared_cells);
+  a.free_agreement_pct = pct(free_agree, free_compared);
+  a.occupied_agreement_pct = pct(occ_agree, occ_compared);
+  return a;
 }
 
 Pose2 default_start_pose(const OccupancyGrid& ground_truth, const ExplorationConfig& config, std::uint64_t seed) {

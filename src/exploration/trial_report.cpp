@@ -66,6 +66,19 @@ nlohmann::ordered_json deterministic_fields(const TrialResult& r, const TrialInf
     events.push_back({{"t_s", e.t_s}, {"x", e.pose.x}, {"y", e.pose.y}, {"yaw", e.pose.yaw},
                       {"with", e.dynamic ? "dynamic" : "static"}});
   j["collision_events"] = events;
+  const MapAccuracy& m = r.map_accuracy;
+  j["map_accuracy"] = {{"agreement_pct", m.agreement_pct},
+                       {"free_agreement_pct", m.free_agreement_pct},
+                       {"occupied_agreement_pct", m.occupied_agreement_pct},
+                       {"known_cells", m.known_cells},
+                       {"compared_cells", m.compared_cells},
+                       {"agreeing_cells", m.agreeing_cells}};
+  const LocalizationStats& l = r.localization;
+  j["localization_error"] = {{"mean_xy_m", l.mean_xy_m},
+                             {"max_xy_m", l.max_xy_m},
+                             {"mean_yaw_rad", l.mean_yaw_rad},
+                             {"max_yaw_rad", l.max_yaw_rad},
+                             {"samples", l.samples}};
   j["why_it_ended"] = why_it_ended(r);
   j["return_home"] = {{"attempted", r.return_home.attempted},
                       {"reached", r.return_home.reached},

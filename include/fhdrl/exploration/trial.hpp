@@ -92,6 +92,29 @@ struct ReturnResult {
   double distance_m = 0.0;    ///< metres of the return alone
 };
 
+/// The robot's map against the ground truth, when exploration ended: of the cells its map calls
+/// free or occupied (and the ground truth knows), the share that the ground truth calls the same.
+struct MapAccuracy {
+  long long known_cells = 0;       ///< cells the robot's map calls free or occupied
+  long long compared_cells = 0;    ///< of those, the ones the ground truth knows (free or occupied)
+  long long agreeing_cells = 0;    ///< of those, the ones whose state agrees
+  double agreement_pct = 0.0;      ///< 100 * agreeing / compared (0 when nothing was compared)
+  double free_agreement_pct = 0.0;      ///< the same over the cells the robot's map calls free
+  double occupied_agreement_pct = 0.0;  ///< the same over the cells the robot's map calls occupied
+};
+
+/// The robot's pose estimate against the ground truth, sampled every control period.
+struct LocalizationStats {
+  int samples = 0;
+  double mean_xy_m = 0.0;    ///< mean position error, metres
+  double max_xy_m = 0.0;
+  double mean_yaw_rad = 0.0; ///< mean |yaw error|, radians
+  double max_yaw_rad = 0.0;
+};
+
+/// Compares a robot's map with the ground truth (same geometry).
+MapAccuracy map_accuracy(const OccupancyGrid& map, const OccupancyGrid& ground_truth);
+
 struct TrialResult {
   /// Exploration is done: the run ended because no frontier the robot could reach was left on its
   /// own map (end_reason no_frontiers or unreachable_frontiers), and the ground truth agrees: at
@@ -119,6 +142,8 @@ struct TrialResult {
   std::vector<GiveUpEvent> give_ups;                   ///< in order
   std::vector<RecoveryEvent> recovery_events;          ///< in order
   ReturnResult return_home;
+  MapAccuracy map_accuracy;           ///< when exploration ended
+  LocalizationStats localization;     ///< until exploration ended
 };
 
 class ExplorationTrial {
@@ -144,6 +169,7 @@ class ExplorationTrial {
   const TrialResult& result() const;
   double time() const;                        ///< simulated seconds
   Pose2 pose() const;                         ///< ground truth, map frame
+  Pose2 estimated_pose() const;               ///< what the robot believes, map frame
   double distance() const;                    ///< ground-truth path length so far, metres
   double exploration_rate() const;            ///< percent
   const OccupancyGrid& ground_truth() const;
