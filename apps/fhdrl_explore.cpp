@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -104,6 +105,7 @@ struct Options {
   std::uint64_t seed = 1;
   std::optional<double> time_limit;
   std::optional<int> dynamic_obstacles;
+  std::optional<std::string> localization_error, odometry_noise;
   bool return_home = false;
 };
 
@@ -121,6 +123,12 @@ void add_options(CLI::App& app, Options& o) {
   app.add_flag("--return-home", o.return_home,
                "after exploring, drive back to the start pose (loop.return_to_start); its time and distance "
                "are reported apart, in summary.json's return_home");
+  app.add_option("--localization-error", o.localization_error,
+                 "M,DEG: bounds of the localization error (localization.error_xy_m in metres, error_yaw_rad "
+                 "given in degrees) that the mapper, planner and controller see; 0,0 is off [default 0,0]");
+  app.add_option("--odometry-noise", o.odometry_noise,
+                 "T,R: turn odometry noise on (odometry.translation_stddev m/sqrt(m), rotation_stddev "
+                 "rad/sqrt(rad)); without --localization-error the robot then dead-reckons on it");
   app.add_option("--mapper", o.mapper, "mapping backend: logodds or octomap [default logodds]");
   app.add_option("--out", o.out_dir, "directory for summary.json, timeline.csv, trajectory.png");
   app.add_option("--video", o.video_path, "write the run as a video (.mp4 or .avi)");
@@ -135,6 +143,17 @@ fhdrl::ExplorationConfig config_of(const Options& o) {
   if (o.dynamic_obstacles) config.sim.obstacles.count = *o.dynamic_obstacles;
   if (o.mapper) config.mapper = *o.mapper;
   if (o.return_home) config.loop.return_to_start = true;
+  if (o.localization_error) {
+    const auto [m, deg] = fhdrl::parse_number_pair(*o.localization_error, "--localization-error");
+    config.sim.localization.error_xy_m = m;
+    config.sim.localization.error_yaw_rad = deg * M_PI / 180.0;
+  }
+  if (o.odometry_noise) {
+    const auto [t, r] = fhdrl::parse_number_pair(*o.odometry_noise, "--odometry-noise");
+    config.sim.odometry.enabled = true;
+    config.sim.odometry.translation_stddev = t;
+    config.sim.odometry.rotation_stddev = r;
+  }
   fhdrl::make_selector(config.selector, config.heuristic);  // names a bad selector before any work
   config.validate();
   return config;

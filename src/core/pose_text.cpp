@@ -17,4 +17,14 @@ Pose2 parse_pose(const std::string& text, const std::string& field) {
   return p;
 }
 
+std::pair<double, double> parse_number_pair(const std::string& text, const std::string& field) {
+  double a = 0.0, b = 0.0;
+  char c = 0;
+  std::istringstream in(text);
+  std::string rest;
+  if (!(in >> a >> c >> b) || c != ',' || (in >> rest) || !std::isfinite(a) || !std::isfinite(b))
+    throw ParameterError(field, "expected two numbers A,B (e.g. 0.05,2), got '" + text + "'");
+  return {a, b};
+}
+
 }  // namespace fhdrl

@@ -139,6 +139,20 @@ TEST(PoseText, ParsesXYYawAndRejectsEverythingElse) {
   }
 }
 
+TEST(PoseText, ParsesANumberPairAndRejectsEverythingElse) {
+  const auto [a, b] = parse_number_pair("0.05,2", "--localization-error");
+  EXPECT_DOUBLE_EQ(a, 0.05);
+  EXPECT_DOUBLE_EQ(b, 2.0);
+  for (const char* bad : {"1", "1;2", "1,2,3", "x,1", "1,inf", "", "1,2 extra"}) {
+    try {
+      parse_number_pair(bad, "--localization-error");
+      ADD_FAILURE() << bad;
+    } catch (const ParameterError& e) {
+      EXPECT_EQ(e.field(), "--localization-error");
+    }
+  }
+}
+
 TEST(GridRay, VisitsTheCellsARayCrossesInOrderWithTiesInY) {
   // From (0.5, 0.5) towards (+2, +1): boundaries x = 1, 2 at t = 0.25, 0.75; y = 1 at t = 0.5.
   GridRay ray = GridRay::in_cells(0.5, 0.5, 2.0, 1.0);
