@@ -60,8 +60,8 @@ TEST(Localization, ErrorStaysWithinItsBoundsAndDriftsSlowly) {
   EXPECT_GT(max_yaw, 0.9 * yaw);
   EXPECT_GT(sum_xy / steps, 0.01);
   EXPECT_LT(sum_xy / steps, 0.045);
-  // Slow drift: per 10 ms step the error moves about a millimetre at most (stddev 0.8 mm).
-  EXPECT_LT(max_jump, 0.005);
+  // Slow drift: per 10 ms step the error moves by 1.6 mm stddev per axis (tau 5 s); 1 cm is > 6 sigma.
+  EXPECT_LT(max_jump, 0.01);
 }
 
 std::vector<double> trace(const SimConfig& cfg, std::uint64_t seed, bool estimate) {
