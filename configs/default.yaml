@@ -110,6 +110,7 @@ controller:                    # Regulated Pure Pursuit (Nav2's parameter names)
   collision:
     robot_radius: 0.21         # m, from robot.footprint_radius
     unknown_is_obstacle: false
+    contact_margin: 0.02       # m the robot's box (robot.length x width) keeps from lethal cells: Box2D's two 1 cm skins
   scan_stop_distance: 0.1      # m beyond the footprint: lidar emergency stop
 td3_controller:                # --controller td3 (observation layout: from the weights file)
   goal_mode: carrot            # carrot (a point along the A* path) | frontier (the goal itself, the paper)
@@ -126,6 +127,7 @@ td3_controller:                # --controller td3 (observation layout: from the 
   collision:
     robot_radius: 0.22         # m, robot.footprint_radius + 1 cm (see docs/design/td3.md)
     unknown_is_obstacle: false
+    contact_margin: 0.02       # m, as controller.collision.contact_margin
   dynamic_shield:              # track moving obstacles in the lidar; dodge a predicted contact
     enabled: true
     horizon_s: 2.0             # s a command is held in the prediction

@@ -9,7 +9,28 @@ namespace fhdrl {
 void CollisionCheckConfig::validate() const {
   require(std::isfinite(robot_radius) && robot_radius > 0.0, "CollisionCheckConfig.robot_radius", "finite and > 0",
           robot_radius);
+  require(std::isfinite(footprint_length) && footprint_length >= 0.0, "CollisionCheckConfig.footprint_length",
+          "finite and >= 0", footprint_length);
+  require(std::isfinite(footprint_width) && footprint_width >= 0.0, "CollisionCheckConfig.footprint_width",
+          "finite and >= 0", footprint_width);
+  require(std::isfinite(contact_margin) && contact_margin >= 0.0 && contact_margin <= 0.5,
+          "CollisionCheckConfig.contact_margin", "in [0, 0.5] metres", contact_margin);
 }
+
+namespace {
+
+// Distance from point q to the axis-aligned box [lo, hi] (0 inside).
+double point_box_distance(double qx, double qy, double lox, double loy, double hix, double hiy) {
+  const double dx = std::max({lox - qx, 0.0, qx - hix});
+  const double dy = std::max({loy - qy, 0.0, qy - hiy});
+  return std::hypot(dx, dy);
+}
+
+// Steps a turn of `angle` rad into pieces of at most 0.05 rad: the footprint's corner (0.21 m out)
+// then moves about 1 cm per piece, half the contact margin.
+int turn_steps(double angle) { return std::max(1, static_cast<int>(std::ceil(std::abs(angle) / 0.05))); }
+
+}  // namespace
 
 CollisionChecker::CollisionChecker(const CollisionCheckConfig& config) : config_(config) { config_.validate(); }
 
@@ -44,20 +65,79 @@ bool CollisionChecker::in_collision(const Costmap& costmap, const Vec2& p) const
   return clearance(costmap, p) < config_.robot_radius;
 }
 
+double CollisionChecker::footprint_clearance(const Costmap& costmap, const Pose2& pose) const {
+  const double margin = config_.contact_margin;
+  if (config_.footprint_length <= 0.0 || config_.footprint_width <= 0.0) return margin;
+  const GridGeometry& geo = costmap.geometry;
+  const double hx = 0.5 * config_.footprint_length, hy = 0.5 * config_.footprint_width;
+  const double reach = std::hypot(hx, hy) + margin;
+  const Vec2 p = pose.position();
+  const Cell lo = geo.cell_of(p - Vec2(reach, reach));
+  const Cell hi = geo.cell_of(p + Vec2(reach, reach));
+  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
+  // The rectangle's corners in the map frame.
+  double corner_x[4], corner_y[4];
+  for (int k = 0; k < 4; ++k) {
+    const double ax = (k == 0 || k == 3) ? hx : -hx, ay = k < 2 ? hy : -hy;
+    corner_x[k] = p.x() + c * ax - s * ay;
+    corner_y[k] = p.y() + s * ax + c * ay;
+  }
+  const double res = geo.resolution;
+  double best = margin;
+  for (int y = std::max(lo.y, 0); y <= std::min(hi.y, geo.height - 1); ++y) {
+    for (int x = std::max(lo.x, 0); x <= std::min(hi.x, geo.width - 1); ++x) {
+      if (costmap.at({x, y}) != Costmap::kLethal) continue;
+      const double x0 = geo.origin.x() + x * res, y0 = geo.origin.y() + y * res;
+      // Two convex polygons apart are nearest at a vertex of one and the other's boundary; the cell
+      // is smaller than the footprint, so overlapping ones always have a vertex inside the other.
+      for (int k = 0; k < 4; ++k)
+        best = std::min(best, point_box_distance(corner_x[k], corner_y[k], x0, y0, x0 + res, y0 + res));
+      for (int k = 0; k < 4; ++k) {
+        const double qx = x0 + ((k & 1) ? res : 0.0) - p.x(), qy = y0 + ((k & 2) ? res : 0.0) - p.y();
+        best = std::min(best, point_box_distance(c * qx + s * qy, -s * qx + c * qy, -hx, -hy, hx, hy));
+      }
+      if (best <= 0.0) return 0.0;
+    }
+  }
+  return best;
+}
+
+bool CollisionChecker::in_collision(const Costmap& costmap, const Pose2& pose) const {
+  return in_collision(costmap, pose.position()) || footprint_clearance(costmap, pose) < config_.contact_margin;
+}
+
+bool CollisionChecker::rotation_collides(const Costmap& costmap, const Pose2& start, double angle) const {
+  if (config_.footprint_length <= 0.0 || config_.footprint_width <= 0.0 || angle == 0.0) return false;
+  const double start_clearance = footprint_clearance(costmap, start);
+  const bool start_touches = start_clearance < config_.contact_margin;
+  const int steps = turn_steps(angle);
+  Pose2 pose = start;
+  for (int k = 1; k <= steps; ++k) {
+    pose.yaw = start.yaw + angle * k / steps;
+    const double c = footprint_clearance(costmap, pose);
+    if (start_touches ? c < start_clearance - 1e-9 : c < config_.contact_margin) return true;
+  }
+  return false;
+}
+
 bool CollisionChecker::trajectory_collides(const Costmap& costmap, const Pose2& start, const Twist& command,
                                            double duration_s, double max_distance_m) const {
   const double speed = std::abs(command.v);
-  // A disc turning in place sweeps nothing new.
-  if (speed < 1e-9 || duration_s <= 0.0 || max_distance_m <= 0.0) return false;
+  if (duration_s <= 0.0) return false;
+  // A disc turning in place sweeps nothing new; the rectangle does.
+  if (speed < 1e-9) return rotation_collides(costmap, start, command.omega * duration_s);
+  if (max_distance_m <= 0.0) return false;
   const double duration = std::min(duration_s, max_distance_m / speed);
   const double res = costmap.geometry.resolution;
   // Steps of at most half a cell of travel and 0.1 rad of turn, so no lethal cell is skipped.
   const int steps = std::max(
-      1, static_cast<int>(std::ceil(std::max(speed * duration / (0.5 * res), std::abs(command.omega) * duration / 0.1))));
+      1, std::max(static_cast<int>(std::ceil(speed * duration / (0.5 * res))), turn_steps(command.omega * duration)));
   const double h = duration / steps;
   const Vec2 p0 = start.position();
   const bool start_collides = in_collision(costmap, p0);
   const double start_clearance = start_collides ? clearance(costmap, p0) : 0.0;
+  const double start_footprint = footprint_clearance(costmap, start);
+  const bool start_touches = start_footprint < config_.contact_margin;
   Pose2 pose = start;
   for (int k = 0; k < steps; ++k) {
     // Midpoint heading integrates an arc exactly enough at these step sizes.
@@ -66,6 +146,8 @@ bool CollisionChecker::trajectory_collides(const Costmap& costmap, const Pose2& 
     pose.y += command.v * h * std::sin(mid_yaw);
     pose.yaw += command.omega * h;
     const Vec2 p = pose.position();
+    const double footprint = footprint_clearance(costmap, pose);
+    if (start_touches ? footprint < start_footprint - 1e-9 : footprint < config_.contact_margin) return true;
     if (!start_collides) {
       if (in_collision(costmap, p)) return true;
       continue;

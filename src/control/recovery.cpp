@@ -29,9 +29,10 @@ void SpinConfig::validate() const {
           angular_accel);
   require(std::isfinite(tolerance) && tolerance > 0.0, "SpinConfig.tolerance", "finite and > 0", tolerance);
   require(timeout_s > 0.0, "SpinConfig.timeout_s", "> 0", timeout_s);
+  collision.validate();
 }
 
-Spin::Spin(const SpinConfig& config) : config_(config) { config_.validate(); }
+Spin::Spin(const SpinConfig& config) : config_((config.validate(), config)), checker_(config.collision) {}
 
 void Spin::reset() {
   started_ = false;
@@ -54,6 +55,10 @@ RecoveryOutput Spin::update(const ControlInput& in) {
   const double remaining = std::abs(config_.angle) - sign * turned_;
   if (const auto end = end_status(remaining, config_.tolerance, in.time - start_time_, config_.timeout_s)) {
     out.status = *end;
+    return out;
+  }
+  if (in.costmap != nullptr && checker_.rotation_collides(*in.costmap, in.pose, sign * remaining)) {
+    out.status = RecoveryOutput::Status::Failed;
     return out;
   }
   // Brake on a constant-deceleration profile so the turn stops at the target rather than past it.

@@ -182,6 +182,11 @@ ControlOutput RegulatedPurePursuit::compute(const ControlInput& in) {
   Twist cmd;
   rotating_ = config_.use_rotate_to_heading && std::abs(heading_error) > config_.rotate_to_heading_min_angle;
   if (rotating_) {
+    // The box's corners sweep beyond the disc when it turns on the spot: check the turn to the carrot.
+    if (in.costmap != nullptr && checker_.rotation_collides(*in.costmap, in.pose, heading_error)) {
+      out.status = ControlOutput::Status::Blocked;
+      return out;
+    }
     cmd = rotate_to_heading(heading_error, in.velocity, in.dt);
   } else {
     const double curvature = carrot_dist2 > 1e-12 ? 2.0 * cy / carrot_dist2 : 0.0;
@@ -197,7 +202,8 @@ ControlOutput RegulatedPurePursuit::compute(const ControlInput& in) {
     // curved step off a standstill runs along the old heading into what it faces, and being still it
     // never gets a better heading. Turning to face the carrot sweeps nothing and takes the arc off the
     // obstacle; only a robot that already faces the carrot is truly blocked.
-    if (!rotating_ && std::abs(heading_error) > kAlignedHeading) {
+    if (!rotating_ && std::abs(heading_error) > kAlignedHeading &&
+        (in.costmap == nullptr || !checker_.rotation_collides(*in.costmap, in.pose, heading_error))) {
       out.command = align_with_carrot(heading_error, in.velocity, in.dt);
       out.status = ControlOutput::Status::Running;
       return out;

@@ -50,6 +50,11 @@ void ExplorationConfig::derive_from_robot() {
   controller.max_linear_accel = r.max_accel_v;
   controller.max_angular_accel = r.max_accel_omega;
   td3.collision.robot_radius = r.footprint_radius + kTd3SafetyRadiusMargin;
+  // The box the simulator collides (none when it collides as the disc).
+  for (CollisionCheckConfig* c : {&controller.collision, &td3.collision}) {
+    c->footprint_length = r.disc_footprint ? 0.0 : r.length;
+    c->footprint_width = r.disc_footprint ? 0.0 : r.width;
+  }
   td3.dynamic_shield.robot_radius = r.footprint_radius;
   td3.goal_tolerance = controller.goal_tolerance;
 }
@@ -173,6 +178,7 @@ void add_heuristic_fields(FieldTable& t, ExplorationConfig& c) {
 void add_collision_fields(FieldTable& t, const std::string& section, CollisionCheckConfig& c) {
   t.add(section, "robot_radius", c.robot_radius);
   t.add(section, "unknown_is_obstacle", c.unknown_is_obstacle);
+  t.add(section, "contact_margin", c.contact_margin);
 }
 
 void add_controller_fields(FieldTable& t, RppConfig& r) {

@@ -64,6 +64,36 @@ TEST(CollisionChecker, StartInCollisionMayOnlyMoveAway) {
   EXPECT_FALSE(checker.trajectory_collides(cm, touching, {-0.1, 0.0}, 1.0, 0.3));
 }
 
+// The box is 0.281 x 0.306 m; its corner lies 0.2077 m from the centre at 47.4 degrees off the heading.
+TEST(CollisionChecker, FootprintClearanceOfTheBox) {
+  const Costmap cm = one_obstacle();  // lethal [1.0, 1.05] x [0.5, 0.55]
+  CollisionChecker checker;
+  // Facing the cell: the front edge (0.1405 m ahead) is 0.01 m from it.
+  EXPECT_NEAR(checker.footprint_clearance(cm, Pose2{1.0 - 0.1505, 0.525, 0.0}), 0.01, 1e-9);
+  EXPECT_TRUE(checker.in_collision(cm, Pose2{1.0 - 0.1505, 0.525, 0.0}));
+  // Sideways to it, 0.153 + 0.015 from the centre: inside the 2 cm margin, outside the box.
+  EXPECT_NEAR(checker.footprint_clearance(cm, Pose2{1.0 - 0.168, 0.525, M_PI / 2}), 0.015, 1e-9);
+  // Capped at the margin far away; 0 when overlapping.
+  EXPECT_EQ(checker.footprint_clearance(cm, Pose2{0.3, 0.525, 0.3}), 0.02);
+  EXPECT_EQ(checker.footprint_clearance(cm, Pose2{0.95, 0.525, 0.3}), 0.0);
+  // The disc (0.21) is clear at 0.22, the box facing along x too; its corner turned at the cell is not.
+  const Vec2 p(1.0 - 0.22, 0.525);
+  EXPECT_FALSE(checker.in_collision(cm, p));
+  EXPECT_FALSE(checker.in_collision(cm, Pose2{p.x(), p.y(), M_PI / 2}));
+  const double corner = std::atan2(0.153, 0.1405);
+  EXPECT_NEAR(checker.footprint_clearance(cm, Pose2{p.x(), p.y(), corner}), 0.22 - std::hypot(0.1405, 0.153), 1e-9);
+  EXPECT_TRUE(checker.rotation_collides(cm, Pose2{p.x(), p.y(), M_PI / 2}, -M_PI / 2));
+  EXPECT_TRUE(checker.trajectory_collides(cm, Pose2{p.x(), p.y(), M_PI / 2}, {0.0, -1.0}, 2.0, 1.0));
+  EXPECT_FALSE(checker.rotation_collides(cm, Pose2{p.x(), p.y(), M_PI / 2}, 0.3));  // corner turns away
+  // Off: the disc alone.
+  CollisionCheckConfig disc_only;
+  disc_only.footprint_length = 0.0;
+  EXPECT_FALSE(CollisionChecker(disc_only).rotation_collides(cm, Pose2{p.x(), p.y(), M_PI / 2}, -M_PI / 2));
+  CollisionCheckConfig bad;
+  bad.contact_margin = -0.01;
+  EXPECT_THROW(CollisionChecker{bad}, ParameterError);
+}
+
 TEST(ScanBlocksMotion, CorridorAheadOrBehind) {
   LaserScan scan;
   scan.angle_min = 0.0;

@@ -61,6 +61,24 @@ inline double distance_to_lethal(const Costmap& cm, const Vec2& p) {
   return best;
 }
 
+// Smallest distance from the waffle_pi's box (0.281 x 0.306 m, centred) at `pose` to any lethal
+// cell's square (metres), by densely sampling the box's outline: 0 where the outline lies in a cell.
+// The simulator counts a contact below 0.02 m (Box2D's two 1 cm polygon skins).
+inline double box_distance_to_lethal(const Costmap& cm, const Pose2& pose, double length = 0.281,
+                                     double width = 0.306) {
+  double best = 1e9;
+  const double hx = 0.5 * length, hy = 0.5 * width, c = std::cos(pose.yaw), s = std::sin(pose.yaw);
+  const int n = 60;
+  for (int side = 0; side < 4; ++side)
+    for (int i = 0; i <= n; ++i) {
+      const double u = -1.0 + 2.0 * i / n;
+      const double ax = side == 0 ? hx : side == 1 ? -hx : u * hx;
+      const double ay = side == 2 ? hy : side == 3 ? -hy : u * hy;
+      best = std::min(best, distance_to_lethal(cm, Vec2(pose.x + c * ax - s * ay, pose.y + s * ax + c * ay)));
+    }
+  return best;
+}
+
 struct DriveResult {
   ControlOutput::Status last_status = ControlOutput::Status::Running;
   Pose2 pose;
@@ -68,6 +86,7 @@ struct DriveResult {
   int blocked_steps = 0;
   int rotate_steps = 0;
   double min_clearance = 1e9;  // metres between the footprint centre and the nearest lethal square
+  double min_box_clearance = 1e9;  // metres between the box's outline and the nearest lethal square
   int first_blocked_step = -1;
 };
 
@@ -121,6 +140,7 @@ DriveResult drive(C& controller, const Costmap& cm, Pose2 pose, double max_time,
       }
       const double clearance = distance_to_lethal(cm, pose.position());
       r.min_clearance = std::min(r.min_clearance, clearance);
+      if (clearance < 0.3) r.min_box_clearance = std::min(r.min_box_clearance, box_distance_to_lethal(cm, pose));
     }
     r.time = t;
   }
@@ -128,7 +148,8 @@ DriveResult drive(C& controller, const Costmap& cm, Pose2 pose, double max_time,
   if (std::getenv("FHDRL_DEBUG_DRIVE"))
     std::cerr << "drive: t=" << r.time << " pose=" << pose.x << "," << pose.y << "," << pose.yaw
               << " blocked=" << r.blocked_steps << " first_blocked=" << r.first_blocked_step
-              << " rotate=" << r.rotate_steps << " min_clearance=" << r.min_clearance << "\n";
+              << " rotate=" << r.rotate_steps << " min_clearance=" << r.min_clearance
+              << " min_box_clearance=" << r.min_box_clearance << "\n";
   return r;
 }
 

@@ -93,6 +93,20 @@ Costmap wall_at_half_metre() {
   return cm;
 }
 
+// Issue 15: the spin turned the box blind. 0.22 m from a wall and parallel to it (the 0.21 m disc
+// clear), a quarter turn swings a corner (0.208 m out) to 1.2 cm of the wall, inside the simulator's
+// 2 cm contact skin; the spin must fail before it, and a turn with room must still be done.
+TEST(Spin, RefusesATurnThatSwingsTheBoxIntoAWall) {
+  const Costmap cm = wall_at_half_metre();
+  Spin spin;  // +pi/2
+  const RunResult blocked = run(spin, Pose2{0.55 + 0.22, 1.0, M_PI / 2}, 20.0, &cm);
+  EXPECT_EQ(blocked.status, RecoveryOutput::Status::Failed);
+  EXPECT_LT(std::abs(spin.turned()), 0.05);
+  spin.reset();
+  const RunResult clear = run(spin, Pose2{0.55 + 0.25, 1.0, M_PI / 2}, 20.0, &cm);
+  EXPECT_EQ(clear.status, RecoveryOutput::Status::Done);
+}
+
 TEST(BackUp, ReversesItsDistanceWhenClear) {
   const Costmap cm = wall_at_half_metre();
   BackUp back_up;

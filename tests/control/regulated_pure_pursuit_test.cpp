@@ -115,6 +115,35 @@ TEST(RegulatedPurePursuit, BlockedWhileFacingOffPathTurnsTowardTheCarrotInstead)
   EXPECT_GE(r.min_clearance, 0.21);
 }
 
+// Issue 15: the simulator collides the 0.281 x 0.306 m box with a contact at 2 cm (Box2D's polygon
+// skins), its corners reach 0.228 m from the centre, beyond the 0.21 m disc every check used. A robot
+// 0.22 m from a wall, parallel to it (disc clear), whose path runs back the other way, spun on the
+// spot: its corners swept to 0.0123 m from the wall, a static contact in the simulator.
+TEST(RegulatedPurePursuit, DoesNotSpinItsBoxCornersIntoAWall) {
+  const Costmap cm = inflate_for_test(straight_corridor());  // top wall's cells start at y = 1.15
+  const double y = 1.15 - 0.22;
+  ASSERT_GE(test::distance_to_lethal(cm, Vec2(2.0, y)), 0.21);                 // the disc is clear
+  ASSERT_GE(test::box_distance_to_lethal(cm, Pose2{2.0, y, 0.0}), 0.02);       // and so is the box
+  ASSERT_LT(test::box_distance_to_lethal(cm, Pose2{2.0, y, 0.74}), 0.02);      // not turned 42.6 degrees
+  RegulatedPurePursuit rpp;
+  rpp.set_path({Vec2(2.0, y), Vec2(0.5, y)});
+  const test::DriveResult r = drive(rpp, cm, Pose2{2.0, y, 0.0}, 10.0);
+  EXPECT_GE(r.min_box_clearance, 0.02);
+  EXPECT_GE(r.min_clearance, 0.21);
+}
+
+// The same robot, its carrot 0.7 rad off toward the wall and its forward arc blocked: it turned to the
+// carrot without checking the turn (the new "align with the carrot" branch).
+TEST(RegulatedPurePursuit, AligningWithTheCarrotKeepsTheBoxCornersOff) {
+  const Costmap cm = inflate_for_test(straight_corridor());
+  const double y = 1.15 - 0.22;
+  RegulatedPurePursuit rpp;
+  // A path that heads 0.7 rad up toward the wall, then along it.
+  rpp.set_path({Vec2(2.0, y), Vec2(2.0 + 0.3 * std::cos(0.7), y + 0.3 * std::sin(0.7)), Vec2(3.5, 1.1)});
+  const test::DriveResult r = drive(rpp, cm, Pose2{2.0, y, 0.0}, 5.0);
+  EXPECT_GE(r.min_box_clearance, 0.02);
+}
+
 LaserScan scan_with_hit(double angle, float range) {
   LaserScan scan;
   scan.angle_min = -M_PI;

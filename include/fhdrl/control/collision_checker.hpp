@@ -1,5 +1,6 @@
 #pragma once
-/// Footprint collision checks for a disc-shaped robot on a costmap, and a lidar stop check.
+/// Footprint collision checks on a costmap (the circumscribed disc, and the rectangular footprint with
+/// the simulator's contact margin), and a lidar stop check.
 #include <fhdrl/core/costmap.hpp>
 #include <fhdrl/core/laser_scan.hpp>
 #include <fhdrl/core/types.hpp>
@@ -12,13 +13,22 @@ struct CollisionCheckConfig {
   /// Whether unknown (255) or off-grid cells under the robot centre count as collisions. Off by
   /// default: an exploring robot drives to the edge of the known map, and the lidar check covers it.
   bool unknown_is_obstacle = false;
+  /// The rectangular footprint (waffle_pi), metres along the robot's x and y axes, centred on the
+  /// rotation centre. 0 for either turns the rectangle check off (disc only).
+  double footprint_length = 0.281;
+  double footprint_width = 0.306;
+  /// Distance the rectangle must keep from every lethal cell's square, metres. The simulator counts a
+  /// contact once two Box2D polygons' cores come within their two skins (b2_polygonRadius = 1 cm
+  /// each): the box's corners reach 0.208 + 0.02 m from the centre, beyond the 0.21 m disc.
+  double contact_margin = 0.02;
 
   /// Throws ParameterError naming the field and the bad value.
   void validate() const;
 };
 
-/// A pose collides when the centre's cell is inscribed or lethal (or unknown, if so configured)
-/// or when the footprint disc overlaps a lethal cell.
+/// A position collides when the centre's cell is inscribed or lethal (or unknown, if so configured)
+/// or when the footprint disc overlaps a lethal cell; a pose also when the rectangular footprint
+/// comes within contact_margin of a lethal cell.
 class CollisionChecker {
  public:
   /// Throws ParameterError if the config is invalid.
@@ -28,9 +38,20 @@ class CollisionChecker {
   bool in_collision(const Costmap& costmap, const Vec2& p) const;
   /// Distance from p (map frame, metres) to the nearest lethal cell's square, capped at robot_radius.
   double clearance(const Costmap& costmap, const Vec2& p) const;
+  /// Whether the pose collides: the position's disc check, or the rectangle within contact_margin.
+  bool in_collision(const Costmap& costmap, const Pose2& pose) const;
+  /// Distance from the rectangular footprint at `pose` to the nearest lethal cell's square, capped at
+  /// contact_margin (0 where they overlap); contact_margin when the rectangle check is off.
+  double footprint_clearance(const Costmap& costmap, const Pose2& pose) const;
+  /// Whether turning in place from `start` by `angle` radians (signed) brings the rectangle within
+  /// contact_margin of a lethal cell (the disc sweeps nothing). A start already that close may turn
+  /// only in ways that never reduce its footprint clearance.
+  bool rotation_collides(const Costmap& costmap, const Pose2& start, double angle) const;
   /// Whether driving `command` (robot frame, m/s, rad/s) from `start` for `duration_s` seconds, but at most
   /// `max_distance_m` of travel, reaches a colliding pose. A start that already collides may move only in
-  /// ways that never reduce its clearance, so the robot can always back away from an obstacle.
+  /// ways that never reduce its clearance, so the robot can always back away from an obstacle. The
+  /// rectangle is checked at every step too (same rule for a start already within the margin); a
+  /// command with v = 0 is checked as rotation_collides over omega * duration_s.
   bool trajectory_collides(const Costmap& costmap, const Pose2& start, const Twist& command, double duration_s,
                            double max_distance_m) const;
 

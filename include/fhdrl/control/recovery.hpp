@@ -35,12 +35,16 @@ struct SpinConfig {
   double angular_accel = 3.2;    ///< rad/s^2
   double tolerance = 0.02;       ///< rad
   double timeout_s = 10.0;       ///< s, then Failed
+  /// The footprint the turn is checked with: Failed before a turn whose box corners would come
+  /// within the contact margin of a lethal cell (Nav2's spin checks its simulated turn too).
+  CollisionCheckConfig collision;
 
   /// Throws ParameterError naming the field and the bad value.
   void validate() const;
 };
 
-/// Turns in place by a given angle. A disc footprint sweeps nothing while turning, so no collision check.
+/// Turns in place by a given angle. The disc sweeps nothing while turning, the box's corners do: a
+/// turn whose rest would bring them within the contact margin of a lethal cell fails instead.
 class Spin final : public RecoveryBehavior {
  public:
   /// Throws ParameterError if the config is invalid.
@@ -53,6 +57,7 @@ class Spin final : public RecoveryBehavior {
 
  private:
   SpinConfig config_;
+  CollisionChecker checker_;
   bool started_ = false;
   double start_time_ = 0.0;
   double last_yaw_ = 0.0;
