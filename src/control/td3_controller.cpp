@@ -148,7 +148,11 @@ ControlOutput Td3Controller::compute(const ControlInput& in) {
     ++interventions_;
     out.status = ControlOutput::Status::Blocked;
     const Twist turn{0.0, out.command.omega};
-    out.command = checker_.in_collision(*in.costmap, robot) ? Twist{} : turn;
+    // The turn alone, where the disc is clear and the box's corners sweep no lethal cell doing it.
+    const bool turn_ok = !checker_.in_collision(*in.costmap, robot) &&
+                         !checker_.trajectory_collides(*in.costmap, in.pose, turn, config_.safety_horizon_s,
+                                                       config_.safety_distance);
+    out.command = turn_ok ? turn : Twist{};
   }
   sent_command_ = out.command;
   return out;
