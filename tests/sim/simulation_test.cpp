@@ -54,6 +54,22 @@ TEST(Simulation, StraightDriveMatchesKinematics) {
   EXPECT_EQ(sim.odometry().yaw, sim.pose().yaw);
 }
 
+// What CollisionCheckConfig::contact_margin (0.02 m) stands for: Box2D counts a contact once the
+// robot's box and a wall's box are within their two polygon skins (b2_polygonRadius, 1 cm each).
+TEST(Simulation, ContactCountsWithinTheTwoCentimetrePolygonSkins) {
+  const OccupancyGrid grid = test::room(40, 40);  // wall face at x = 1.95
+  const double half = 0.5 * SimConfig{}.robot.length;
+  Simulation sim(grid, SimConfig{}, {1.7, 1.0, 0.0}, 1);
+  double gap = 1.0;
+  for (int k = 0; k < 2000 && sim.static_collisions() == 0; ++k) {  // creeping at 0.5 mm per step
+    gap = 1.95 - (sim.pose().x + half);
+    sim.step({0.05, 0.0});
+  }
+  EXPECT_EQ(sim.static_collisions(), 1);
+  EXPECT_GT(gap, 0.018);  // the box's core never came nearer than the skins
+  EXPECT_LE(gap, 0.0205);
+}
+
 TEST(Simulation, DriveIntoAWallStopsAtItAndCountsOneCollision) {
   // Wall face at x = 1.95 (room 40 x 40 cells of 0.05 m).
   const OccupancyGrid grid = test::room(40, 40);
