@@ -19,13 +19,6 @@ void CollisionCheckConfig::validate() const {
 
 namespace {
 
-// Distance from point q to the axis-aligned box [lo, hi] (0 inside).
-double point_box_distance(double qx, double qy, double lox, double loy, double hix, double hiy) {
-  const double dx = std::max({lox - qx, 0.0, qx - hix});
-  const double dy = std::max({loy - qy, 0.0, qy - hiy});
-  return std::hypot(dx, dy);
-}
-
 // Steps a turn of `angle` rad into pieces of at most 0.05 rad: the footprint's corner (0.21 m out)
 // then moves about 1 cm per piece, half the contact margin.
 int turn_steps(double angle) { return std::max(1, static_cast<int>(std::ceil(std::abs(angle) / 0.05))); }
@@ -75,27 +68,27 @@ double CollisionChecker::footprint_clearance(const Costmap& costmap, const Pose2
   const Cell lo = geo.cell_of(p - Vec2(reach, reach));
   const Cell hi = geo.cell_of(p + Vec2(reach, reach));
   const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
-  // The rectangle's corners in the map frame.
-  double corner_x[4], corner_y[4];
-  for (int k = 0; k < 4; ++k) {
-    const double ax = (k == 0 || k == 3) ? hx : -hx, ay = k < 2 ? hy : -hy;
-    corner_x[k] = p.x() + c * ax - s * ay;
-    corner_y[k] = p.y() + s * ax + c * ay;
-  }
-  const double res = geo.resolution;
+  const double res = geo.resolution, half = 0.5 * res;
+  // Box2D's test (b2CollidePolygons): the largest separation of the two boxes along any of their
+  // face normals, against the skins. Along the axes of either box it is at most the Euclidean gap,
+  // less where two corners meet at an angle (stdr_hospital_section fh-td3 seed 1: a 2.45 cm gap
+  // between corners, 1.7 cm along the robot's axes, counted as a contact).
+  const double axes[4][2] = {{c, s}, {-s, c}, {1.0, 0.0}, {0.0, 1.0}};
+  double extent[4];  // the rectangle's half-extent along each axis
+  for (int a = 0; a < 4; ++a)
+    extent[a] = hx * std::abs(axes[a][0] * c + axes[a][1] * s) + hy * std::abs(-axes[a][0] * s + axes[a][1] * c);
   double best = margin;
   for (int y = std::max(lo.y, 0); y <= std::min(hi.y, geo.height - 1); ++y) {
     for (int x = std::max(lo.x, 0); x <= std::min(hi.x, geo.width - 1); ++x) {
       if (costmap.at({x, y}) != Costmap::kLethal) continue;
-      const double x0 = geo.origin.x() + x * res, y0 = geo.origin.y() + y * res;
-      // Two convex polygons apart are nearest at a vertex of one and the other's boundary; the cell
-      // is smaller than the footprint, so overlapping ones always have a vertex inside the other.
-      for (int k = 0; k < 4; ++k)
-        best = std::min(best, point_box_distance(corner_x[k], corner_y[k], x0, y0, x0 + res, y0 + res));
-      for (int k = 0; k < 4; ++k) {
-        const double qx = x0 + ((k & 1) ? res : 0.0) - p.x(), qy = y0 + ((k & 2) ? res : 0.0) - p.y();
-        best = std::min(best, point_box_distance(c * qx + s * qy, -s * qx + c * qy, -hx, -hy, hx, hy));
+      const double dx = geo.origin.x() + (x + 0.5) * res - p.x(), dy = geo.origin.y() + (y + 0.5) * res - p.y();
+      double separation = -1e9;
+      for (int a = 0; a < 4; ++a) {
+        const double along = std::abs(axes[a][0] * dx + axes[a][1] * dy);
+        const double cell_extent = half * (std::abs(axes[a][0]) + std::abs(axes[a][1]));
+        separation = std::max(separation, along - extent[a] - cell_extent);
       }
+      best = std::min(best, std::max(separation, 0.0));
       if (best <= 0.0) return 0.0;
     }
   }

@@ -85,6 +85,12 @@ TEST(CollisionChecker, FootprintClearanceOfTheBox) {
   EXPECT_TRUE(checker.rotation_collides(cm, Pose2{p.x(), p.y(), M_PI / 2}, -M_PI / 2));
   EXPECT_TRUE(checker.trajectory_collides(cm, Pose2{p.x(), p.y(), M_PI / 2}, {0.0, -1.0}, 2.0, 1.0));
   EXPECT_FALSE(checker.rotation_collides(cm, Pose2{p.x(), p.y(), M_PI / 2}, 0.3));  // corner turns away
+  // Corner to corner at an angle (stdr_hospital_section fh-td3 seed 1): the box's corner 2.45 cm
+  // from the cell's, yet only 1.7 cm apart along the robot's axes, which is what Box2D tests.
+  const Pose2 slanted{1.0 - 0.167, 0.5 + 0.161, 0.058};
+  EXPECT_GT(checker.footprint_clearance(cm, slanted), 0.016);
+  EXPECT_LT(checker.footprint_clearance(cm, slanted), 0.018);
+  EXPECT_TRUE(checker.in_collision(cm, slanted));
   // Off: the disc alone.
   CollisionCheckConfig disc_only;
   disc_only.footprint_length = 0.0;

@@ -432,6 +432,40 @@ TEST_F(ControllerFixture, GoalReachedWithinToleranceAndBlockedWithoutPathOrScan)
   EXPECT_EQ(ctrl.compute(in).status, ControlOutput::Status::Blocked);
 }
 
+// Issue 15, stdr_hospital_section fh-td3 seed 1 (t = 2768 s): 0.233 m from a wall's end (the 0.22 m
+// disc clear) the controller turned in place and swung the box's corner into it. Here the robot stands
+// 0.225 m below a wall, parallel to it, its goal behind it: a turn on the spot passes the corner
+// within 1.8 cm of the wall, inside the simulator's 2 cm contact skin.
+TEST_F(ControllerFixture, NeverSwingsTheBoxCornersIntoAWall) {
+  std::string rows;
+  rows += std::string(80, '#') + "\n";
+  for (int y = 0; y < 20; ++y) rows += std::string(80, '.') + "\n";
+  const OccupancyGrid grid = grid_from_ascii(rows, 0.05);  // wall cells y 1.0..1.05
+  const Costmap cm = test::inflate_for_test(grid, 0.22);
+  Td3Controller ctrl = make();
+  const double y = 1.0 - 0.225;
+  ctrl.set_path({Vec2(2.0, y), Vec2(0.5, y)});
+  Pose2 pose{2.0, y, 0.0};
+  ASSERT_GE(test::box_distance_to_lethal(cm, pose), 0.02);
+  double min_box = 1e9;
+  for (double t = 0.0; t < 4.0; t += 0.05) {
+    ControlInput in;
+    in.scan = &scan;
+    in.costmap = &cm;
+    in.pose = pose;
+    in.time = t;
+    in.dt = 0.05;
+    const Twist cmd = ctrl.compute(in).command;
+    for (int k = 0; k < 5; ++k) {
+      pose.x += cmd.v * std::cos(pose.yaw) * 0.01;
+      pose.y += cmd.v * std::sin(pose.yaw) * 0.01;
+      pose.yaw = wrap_angle(pose.yaw + cmd.omega * 0.01);
+      min_box = std::min(min_box, test::box_distance_to_lethal(cm, pose));
+    }
+  }
+  EXPECT_GE(min_box, 0.02);
+}
+
 TEST_F(ControllerFixture, SafetyFilterStopsADriveIntoALethalCell) {
   // A wall 0.35 m ahead of the robot centre; the actor drives straight at full speed.
   const OccupancyGrid grid = grid_from_ascii(

@@ -40,8 +40,10 @@ class CollisionChecker {
   double clearance(const Costmap& costmap, const Vec2& p) const;
   /// Whether the pose collides: the position's disc check, or the rectangle within contact_margin.
   bool in_collision(const Costmap& costmap, const Pose2& pose) const;
-  /// Distance from the rectangular footprint at `pose` to the nearest lethal cell's square, capped at
-  /// contact_margin (0 where they overlap); contact_margin when the rectangle check is off.
+  /// Separation of the rectangular footprint at `pose` from the nearest lethal cell's square, as
+  /// Box2D measures it (the largest gap along the face normals of either box; at most the Euclidean
+  /// gap, less where corners meet at an angle), capped at contact_margin (0 where they overlap);
+  /// contact_margin when the rectangle check is off.
   double footprint_clearance(const Costmap& costmap, const Pose2& pose) const;
   /// Whether turning in place from `start` by `angle` radians (signed) brings the rectangle within
   /// contact_margin of a lethal cell (the disc sweeps nothing). A start already that close may turn
