@@ -42,8 +42,10 @@ struct Td3ControllerConfig {
   double rotate_to_heading_omega = 1.5;  ///< rad/s, the largest in-place turn rate
   double action_period = 0.2;     ///< seconds: one action per 5 Hz scan, as in training
   /// Reject a command whose arc, driven for safety_horizon_s (at most safety_distance metres),
-  /// enters an inscribed or lethal costmap cell (CollisionChecker::trajectory_collides); send the
-  /// rotation alone instead where the circumscribed disc is clear, else stop.
+  /// enters an inscribed or lethal costmap cell or brings the box within collision.contact_margin of
+  /// a lethal cell, turns on the spot included (CollisionChecker::trajectory_collides); send the
+  /// rotation alone instead where the circumscribed disc is clear and the turn passes the same
+  /// check, else stop.
   bool safety_filter = true;
   double safety_horizon_s = 0.6;  ///< seconds
   double safety_distance = 0.25;  ///< metres
