@@ -9,7 +9,21 @@ namespace fhdrl {
 void CollisionCheckConfig::validate() const {
   require(std::isfinite(robot_radius) && robot_radius > 0.0, "CollisionCheckConfig.robot_radius", "finite and > 0",
           robot_radius);
+  require(std::isfinite(footprint_length) && footprint_length >= 0.0, "CollisionCheckConfig.footprint_length",
+          "finite and >= 0", footprint_length);
+  require(std::isfinite(footprint_width) && footprint_width >= 0.0, "CollisionCheckConfig.footprint_width",
+          "finite and >= 0", footprint_width);
+  require(std::isfinite(contact_margin) && contact_margin >= 0.0 && contact_margin <= 0.5,
+          "CollisionCheckConfig.contact_margin", "in [0, 0.5] metres", contact_margin);
 }
+
+namespace {
+
+// Steps a turn of `angle` rad into pieces of at most 0.05 rad: the footprint's corner (0.21 m out)
+// then moves about 1 cm per piece, half the contact margin.
+int turn_steps(double angle) { return std::max(1, static_cast<int>(std::ceil(std::abs(angle) / 0.05))); }
+
+}  // namespace
 
 CollisionChecker::CollisionChecker(const CollisionCheckConfig& config) : config_(config) { config_.validate(); }
 
@@ -44,20 +58,79 @@ bool CollisionChecker::in_collision(const Costmap& costmap, const Vec2& p) const
   return clearance(costmap, p) < config_.robot_radius;
 }
 
+double CollisionChecker::footprint_clearance(const Costmap& costmap, const Pose2& pose) const {
+  const double margin = config_.contact_margin;
+  if (config_.footprint_length <= 0.0 || config_.footprint_width <= 0.0) return margin;
+  const GridGeometry& geo = costmap.geometry;
+  const double hx = 0.5 * config_.footprint_length, hy = 0.5 * config_.footprint_width;
+  const double reach = std::hypot(hx, hy) + margin;
+  const Vec2 p = pose.position();
+  const Cell lo = geo.cell_of(p - Vec2(reach, reach));
+  const Cell hi = geo.cell_of(p + Vec2(reach, reach));
+  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
+  const double res = geo.resolution, half = 0.5 * res;
+  // Box2D's test (b2CollidePolygons): the largest separation of the two boxes along any of their
+  // face normals, against the skins. Along the axes of either box it is at most the Euclidean gap,
+  // less where two corners meet at an angle (stdr_hospital_section fh-td3 seed 1: a 2.45 cm gap
+  // between corners, 1.7 cm along the robot's axes, counted as a contact).
+  const double axes[4][2] = {{c, s}, {-s, c}, {1.0, 0.0}, {0.0, 1.0}};
+  double extent[4];  // the rectangle's half-extent along each axis
+  for (int a = 0; a < 4; ++a)
+    extent[a] = hx * std::abs(axes[a][0] * c + axes[a][1] * s) + hy * std::abs(-axes[a][0] * s + axes[a][1] * c);
+  double best = margin;
+  for (int y = std::max(lo.y, 0); y <= std::min(hi.y, geo.height - 1); ++y) {
+    for (int x = std::max(lo.x, 0); x <= std::min(hi.x, geo.width - 1); ++x) {
+      if (costmap.at({x, y}) != Costmap::kLethal) continue;
+      const double dx = geo.origin.x() + (x + 0.5) * res - p.x(), dy = geo.origin.y() + (y + 0.5) * res - p.y();
+      double separation = -1e9;
+      for (int a = 0; a < 4; ++a) {
+        const double along = std::abs(axes[a][0] * dx + axes[a][1] * dy);
+        const double cell_extent = half * (std::abs(axes[a][0]) + std::abs(axes[a][1]));
+        separation = std::max(separation, along - extent[a] - cell_extent);
+      }
+      best = std::min(best, std::max(separation, 0.0));
+      if (best <= 0.0) return 0.0;
+    }
+  }
+  return best;
+}
+
+bool CollisionChecker::in_collision(const Costmap& costmap, const Pose2& pose) const {
+  return in_collision(costmap, pose.position()) || footprint_clearance(costmap, pose) < config_.contact_margin;
+}
+
+bool CollisionChecker::rotation_collides(const Costmap& costmap, const Pose2& start, double angle) const {
+  if (config_.footprint_length <= 0.0 || config_.footprint_width <= 0.0 || angle == 0.0) return false;
+  const double start_clearance = footprint_clearance(costmap, start);
+  const bool start_touches = start_clearance < config_.contact_margin;
+  const int steps = turn_steps(angle);
+  Pose2 pose = start;
+  for (int k = 1; k <= steps; ++k) {
+    pose.yaw = start.yaw + angle * k / steps;
+    const double c = footprint_clearance(costmap, pose);
+    if (start_touches ? c < start_clearance - 1e-9 : c < config_.contact_margin) return true;
+  }
+  return false;
+}
+
 bool CollisionChecker::trajectory_collides(const Costmap& costmap, const Pose2& start, const Twist& command,
                                            double duration_s, double max_distance_m) const {
   const double speed = std::abs(command.v);
-  // A disc turning in place sweeps nothing new.
-  if (speed < 1e-9 || duration_s <= 0.0 || max_distance_m <= 0.0) return false;
+  if (duration_s <= 0.0) return false;
+  // A disc turning in place sweeps nothing new; the rectangle does.
+  if (speed < 1e-9) return rotation_collides(costmap, start, command.omega * duration_s);
+  if (max_distance_m <= 0.0) return false;
   const double duration = std::min(duration_s, max_distance_m / speed);
   const double res = costmap.geometry.resolution;
   // Steps of at most half a cell of travel and 0.1 rad of turn, so no lethal cell is skipped.
   const int steps = std::max(
-      1, static_cast<int>(std::ceil(std::max(speed * duration / (0.5 * res), std::abs(command.omega) * duration / 0.1))));
+      1, std::max(static_cast<int>(std::ceil(speed * duration / (0.5 * res))), turn_steps(command.omega * duration)));
   const double h = duration / steps;
   const Vec2 p0 = start.position();
   const bool start_collides = in_collision(costmap, p0);
   const double start_clearance = start_collides ? clearance(costmap, p0) : 0.0;
+  const double start_footprint = footprint_clearance(costmap, start);
+  const bool start_touches = start_footprint < config_.contact_margin;
   Pose2 pose = start;
   for (int k = 0; k < steps; ++k) {
     // Midpoint heading integrates an arc exactly enough at these step sizes.
@@ -66,6 +139,8 @@ bool CollisionChecker::trajectory_collides(const Costmap& costmap, const Pose2& 
     pose.y += command.v * h * std::sin(mid_yaw);
     pose.yaw += command.omega * h;
     const Vec2 p = pose.position();
+    const double footprint = footprint_clearance(costmap, pose);
+    if (start_touches ? footprint < start_footprint - 1e-9 : footprint < config_.contact_margin) return true;
     if (!start_collides) {
       if (in_collision(costmap, p)) return true;
       continue;
