@@ -85,23 +85,14 @@ double RegulatedPurePursuit::cost_regulated_speed(const Costmap& costmap, const 
   return speed * config_.cost_scaling_gain * distance / config_.cost_scaling_dist;
 }
 
-Twist RegulatedPurePursuit::rotate_to_heading(double heading_error, const Twist& now, double dt) const {
+Twist RegulatedPurePursuit::rotate_to_heading(double heading_error, double end_error, const Twist& now,
+                                              double dt) const {
   const double dv = config_.max_linear_accel * dt;
   const double dw = config_.max_angular_accel * dt;
-  // Brake so the spin ends near the hand-over angle instead of overshooting past the path.
-  const double excess = std::abs(heading_error) - config_.rotate_to_heading_min_angle;
+  // Brake so the spin ends near end_error instead of overshooting past it.
+  const double excess = std::abs(heading_error) - end_error;
   const double w_target = std::copysign(
       std::min(config_.rotate_to_heading_angular_vel, std::sqrt(2.0 * config_.max_angular_accel * excess)),
-      heading_error);
-  return {std::clamp(0.0, now.v - dv, now.v + dv), std::clamp(w_target, now.omega - dw, now.omega + dw)};
-}
-
-Twist RegulatedPurePursuit::align_with_carrot(double heading_error, const Twist& now, double dt) const {
-  const double dv = config_.max_linear_accel * dt;
-  const double dw = config_.max_angular_accel * dt;
-  // Brakes to end the turn facing the carrot.
-  const double w_target = std::copysign(
-      std::min(config_.rotate_to_heading_angular_vel, std::sqrt(2.0 * config_.max_angular_accel * std::abs(heading_error))),
       heading_error);
   return {std::clamp(0.0, now.v - dv, now.v + dv), std::clamp(w_target, now.omega - dw, now.omega + dw)};
 }
@@ -187,7 +178,7 @@ ControlOutput RegulatedPurePursuit::compute(const ControlInput& in) {
       out.status = ControlOutput::Status::Blocked;
       return out;
     }
-    cmd = rotate_to_heading(heading_error, in.velocity, in.dt);
+    cmd = rotate_to_heading(heading_error, config_.rotate_to_heading_min_angle, in.velocity, in.dt);
   } else {
     const double curvature = carrot_dist2 > 1e-12 ? 2.0 * cy / carrot_dist2 : 0.0;
     const double dv = config_.max_linear_accel * in.dt;
@@ -200,11 +191,11 @@ ControlOutput RegulatedPurePursuit::compute(const ControlInput& in) {
   if (motion_blocked(in, cmd, std::sqrt(carrot_dist2))) {
     // Below the spin threshold the robot would otherwise stay put for good: its first, barely
     // curved step off a standstill runs along the old heading into what it faces, and being still it
-    // never gets a better heading. Turning to face the carrot sweeps nothing and takes the arc off the
-    // obstacle; only a robot that already faces the carrot is truly blocked.
+    // never gets a better heading. Turning to face the carrot (when the box can turn there) takes the
+    // arc off the obstacle; only a robot that already faces the carrot is truly blocked.
     if (!rotating_ && std::abs(heading_error) > kAlignedHeading &&
         (in.costmap == nullptr || !checker_.rotation_collides(*in.costmap, in.pose, heading_error))) {
-      out.command = align_with_carrot(heading_error, in.velocity, in.dt);
+      out.command = rotate_to_heading(heading_error, 0.0, in.velocity, in.dt);  // ends facing the carrot
       out.status = ControlOutput::Status::Running;
       return out;
     }

@@ -80,10 +80,9 @@ class RegulatedPurePursuit final : public Controller {
  private:
   /// Speed limit (m/s) from the cost under the robot: obstacles closer than cost_scaling_dist slow it.
   double cost_regulated_speed(const Costmap& costmap, const Vec2& p, double speed) const;
-  /// The in-place turn toward the carrot, rate-limited from `now` over dt seconds.
-  Twist rotate_to_heading(double heading_error, const Twist& now, double dt) const;
-  /// The in-place turn that ends facing the carrot: what a blocked robot does before it calls itself blocked.
-  Twist align_with_carrot(double heading_error, const Twist& now, double dt) const;
+  /// The in-place turn toward the carrot, rate-limited from `now` over dt seconds, braking to end
+  /// `end_error` rad short of facing it (the spin's hand-over angle, or 0 to face it).
+  Twist rotate_to_heading(double heading_error, double end_error, const Twist& now, double dt) const;
   /// The path-following speed (m/s) before rate limits: curvature, cost and approach regulated.
   double regulated_speed(double curvature, const PathProjection& proj, const ControlInput& in) const;
   /// Whether `cmd` would hit the costmap's obstacles or the scan's returns (emergency stop).
