@@ -157,6 +157,23 @@ td3_controller:                # --controller td3 (observation layout: from the 
       free_space_scans: 8      # scans searched for a beam through the track (0: off)
       free_margin: 0.15        # m
       min_radius: 0.1          # m
+moved_obstacles:               # take back the marks moving obstacles leave where no later beam passes
+  enabled: true
+  forget_after_s: 1.0          # s a moving track's mark goes without a hit before it is set back (free or unknown)
+  tracker:                     # the lidar blob tracker that tells what moves (as td3_controller.dynamic_shield.tracker)
+    segment_gap: 0.15
+    max_blob_width: 0.5
+    min_blob_beams: 2
+    occlusion_step: 0.1
+    gate: 0.3
+    max_speed: 0.8
+    velocity_window: 5
+    min_speed: 0.06
+    min_age: 3
+    max_missed: 2
+    free_space_scans: 8
+    free_margin: 0.15
+    min_radius: 0.1
 loop:
   control_hz: 20.0
   map_update_period_s: 0.5
@@ -177,5 +194,8 @@ loop:
   time_limit_s: 10800.0
   completion_min_rate: 95.0    # % of the explorable area known free for "completed" (ground-truth check)
   return_to_start: false       # drive back to the start pose after exploring (--return-home)
+  moving_obstacle_delay_s: 10.0  # s before a goal blocked by something moving is a candidate again (delayed, not struck)
+  moving_obstacle_patience_s: 300.0  # s after its first delay that a goal may still be delayed
+  moving_obstacle_wait_s: 30.0 # s the run waits before ending while marks of something moving are on the map
   timeline_period_s: 1.0       # s between timeline rows
   trajectory_spacing_m: 0.05   # m between trajectory points

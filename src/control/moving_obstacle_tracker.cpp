@@ -72,6 +72,7 @@ void MovingObstacleTracker::reset() {
   tracks_.clear();
   blobs_.clear();
   moving_beams_.clear();
+  beam_tracks_.clear();
   has_time_ = false;
   next_id_ = 0;
   past_count_ = past_next_ = 0;
@@ -241,9 +242,15 @@ void MovingObstacleTracker::update(const LaserScan& scan, const Pose2& sensor_po
     if (!t.seen_through && t.missed == 0 && t.age >= 2) t.seen_through = seen_free(t.position);
   remember(scan, sensor_pose);
   moving_beams_.assign(scan.size(), 0);
+  beam_tracks_.assign(scan.size(), -1);
   for (std::size_t b = 0; b < blobs_.size(); ++b) {
-    if (!is_moving(tracks_[static_cast<std::size_t>(blob_track_[b])])) continue;
-    for (std::size_t k = 0; k < blobs_[b].count; ++k) moving_beams_[(blobs_[b].first + k) % scan.size()] = 1;
+    const TrackedObstacle& track = tracks_[static_cast<std::size_t>(blob_track_[b])];
+    const bool moving = is_moving(track);
+    for (std::size_t k = 0; k < blobs_[b].count; ++k) {
+      const std::size_t beam = (blobs_[b].first + k) % scan.size();
+      moving_beams_[beam] = moving;
+      beam_tracks_[beam] = track.id;
+    }
   }
   tracks_.erase(std::remove_if(tracks_.begin(), tracks_.end(),
                                [&](const TrackedObstacle& t) { return t.missed > config_.max_missed; }),

@@ -32,6 +32,13 @@ void LoopConfig::validate() const {
   positive(progress_timeout_s, "loop.progress_timeout_s");
   require(max_recoveries >= 0, "loop.max_recoveries", ">= 0", max_recoveries);
   non_negative(termination_confirm_s, "loop.termination_confirm_s");
+  require(std::isfinite(moving_obstacle_delay_s) && moving_obstacle_delay_s >= 0.0 && moving_obstacle_delay_s <= 3600.0,
+          "loop.moving_obstacle_delay_s", "in [0, 3600] seconds", moving_obstacle_delay_s);
+  require(std::isfinite(moving_obstacle_patience_s) && moving_obstacle_patience_s >= 0.0 &&
+              moving_obstacle_patience_s <= 86400.0,
+          "loop.moving_obstacle_patience_s", "in [0, 86400] seconds", moving_obstacle_patience_s);
+  require(std::isfinite(moving_obstacle_wait_s) && moving_obstacle_wait_s >= 0.0 && moving_obstacle_wait_s <= 3600.0,
+          "loop.moving_obstacle_wait_s", "in [0, 3600] seconds", moving_obstacle_wait_s);
   positive(time_limit_s, "loop.time_limit_s");
   require(completion_min_rate >= 0.0 && completion_min_rate <= 100.0, "loop.completion_min_rate",
           "in [0, 100] percent", completion_min_rate);
@@ -115,6 +122,7 @@ void ExplorationConfig::validate() const {
   controller.validate();
   td3.validate();
   loop.validate();
+  moved_obstacles.validate();
   const double steps = sim.physics_hz / loop.control_hz;
   require(std::abs(steps - std::round(steps)) < 1e-9 && steps >= 1.0, "loop.control_hz",
           "a divisor of sim.physics_hz (" + std::to_string(sim.physics_hz) + ")", loop.control_hz);
@@ -210,20 +218,7 @@ void add_controller_fields(FieldTable& t, RppConfig& r) {
   t.add(s, "scan_stop_distance", r.scan_stop_distance);
 }
 
-void add_shield_fields(FieldTable& t, DynamicShieldConfig& d) {
-  const std::string s = "td3_controller.dynamic_shield";
-  t.add(s, "enabled", d.enabled);
-  t.add(s, "horizon_s", d.horizon_s);
-  t.add(s, "time_step", d.time_step);
-  t.add(s, "robot_radius", d.robot_radius);
-  t.add(s, "margin", d.margin);
-  t.add(s, "static_margin", d.static_margin);
-  t.add(s, "static_range", d.static_range);
-  t.add(s, "speed_steps", d.speed_steps);
-  t.add(s, "reverse_steps", d.reverse_steps);
-  t.add(s, "omega_steps", d.omega_steps);
-  MovingObstacleTrackerConfig& k = d.tracker;
-  const std::string tk = s + ".tracker";
+void add_tracker_fields(FieldTable& t, const std::string& tk, MovingObstacleTrackerConfig& k) {
   t.add(tk, "segment_gap", k.segment_gap);
   t.add(tk, "max_blob_width", k.max_blob_width);
   t.add(tk, "min_blob_beams", k.min_blob_beams);
@@ -237,6 +232,27 @@ void add_shield_fields(FieldTable& t, DynamicShieldConfig& d) {
   t.add(tk, "free_space_scans", k.free_space_scans);
   t.add(tk, "free_margin", k.free_margin);
   t.add(tk, "min_radius", k.min_radius);
+}
+
+void add_moved_obstacle_fields(FieldTable& t, MovedObstacleEraserConfig& m) {
+  t.add("moved_obstacles", "enabled", m.enabled);
+  t.add("moved_obstacles", "forget_after_s", m.forget_after_s);
+  add_tracker_fields(t, "moved_obstacles.tracker", m.tracker);
+}
+
+void add_shield_fields(FieldTable& t, DynamicShieldConfig& d) {
+  const std::string s = "td3_controller.dynamic_shield";
+  t.add(s, "enabled", d.enabled);
+  t.add(s, "horizon_s", d.horizon_s);
+  t.add(s, "time_step", d.time_step);
+  t.add(s, "robot_radius", d.robot_radius);
+  t.add(s, "margin", d.margin);
+  t.add(s, "static_margin", d.static_margin);
+  t.add(s, "static_range", d.static_range);
+  t.add(s, "speed_steps", d.speed_steps);
+  t.add(s, "reverse_steps", d.reverse_steps);
+  t.add(s, "omega_steps", d.omega_steps);
+  add_tracker_fields(t, s + ".tracker", d.tracker);
 }
 
 // The observation is not here: it is read from the weights file the controller loads.
@@ -280,6 +296,9 @@ void add_loop_fields(FieldTable& t, LoopConfig& l) {
   t.add("loop", "time_limit_s", l.time_limit_s);
   t.add("loop", "completion_min_rate", l.completion_min_rate);
   t.add("loop", "return_to_start", l.return_to_start);
+  t.add("loop", "moving_obstacle_delay_s", l.moving_obstacle_delay_s);
+  t.add("loop", "moving_obstacle_patience_s", l.moving_obstacle_patience_s);
+  t.add("loop", "moving_obstacle_wait_s", l.moving_obstacle_wait_s);
   t.add("loop", "timeline_period_s", l.timeline_period_s);
   t.add("loop", "trajectory_spacing_m", l.trajectory_spacing_m);
 }
@@ -294,6 +313,7 @@ FieldTable field_table(ExplorationConfig& c) {
   add_heuristic_fields(t, c);
   add_controller_fields(t, c.controller);
   add_td3_fields(t, c.td3);
+  add_moved_obstacle_fields(t, c.moved_obstacles);
   add_loop_fields(t, c.loop);
   return t;
 }

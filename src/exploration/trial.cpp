@@ -3,6 +3,7 @@
 #include <fhdrl/core/error.hpp>
 #include <fhdrl/core/rng.hpp>
 #include <fhdrl/exploration/explorable_area.hpp>
+#include <fhdrl/exploration/moved_obstacle_eraser.hpp>
 #include <fhdrl/exploration/trial.hpp>
 #include <fhdrl/frontier/frontier_detector.hpp>
 #include <fhdrl/mapping/mapper.hpp>
@@ -53,6 +54,7 @@ struct ExplorationTrial::Impl {
   std::unique_ptr<Controller> controller;
   RecoverySequence recovery;
   ExplorableArea area;
+  MovedObstacleEraser eraser;
   int steps_per_tick = 1;
   double dt = 0.05;
 
@@ -72,20 +74,26 @@ struct ExplorationTrial::Impl {
   double next_reselect = 0.0;
   double next_timeline = 0.0;
   double no_frontier_since = -1.0;
+  double waiting_since = -1.0;  // the loop is waiting for moving obstacles' marks to clear before it ends
   double blocked_since = -1.0;
 
   std::optional<Goal> goal;
   PlanResult plan_result;
+  PlanResult what_if_plan;  // scratch: a plan on the map without moving obstacles' marks
   Path plan;
   double last_plan_time = -kInf;
   // A goal given up on. It stays in force until no other frontier is left; then every entry with
   // strikes to spare is lifted once more, so a goal that failed for a passing reason (a moving
   // obstacle, a map that was still growing) is retried before the run declares itself complete.
+  // A goal given up while something moving was on the map is delayed instead: it is a candidate
+  // again after loop.moving_obstacle_delay_s and costs no strike (for moving_obstacle_patience_s at most).
   struct BlacklistEntry {
     Vec2 point;
     int strikes = 1;
     bool active = true;
     FrontierFate reason = FrontierFate::GivenUpStalled;  // of the last give-up
+    double first_delay = -kInf;    // s, when it was first delayed
+    double delayed_until = -kInf;  // s; active until then when the last give-up was a delay
   };
   std::vector<BlacklistEntry> blacklist;
   std::vector<std::pair<Vec2, double>> preempted;  // goal points left for a better one, and when
@@ -106,6 +114,7 @@ struct ExplorationTrial::Impl {
         controller(ctrl ? std::move(ctrl) : std::make_unique<RegulatedPurePursuit>(config.controller)),
         recovery(make_default_recovery()),
         area(truth, start, config.inflation),
+        eraser(truth.geometry, config.mapping, config.moved_obstacles),
         home(start) {
     steps_per_tick = static_cast<int>(std::lround(config.sim.physics_hz / config.loop.control_hz));
     dt = 1.0 / config.loop.control_hz;
@@ -115,10 +124,23 @@ struct ExplorationTrial::Impl {
   }
 
   void integrate_scan() {
+    eraser.observe(sim.last_scan(), sim.estimated_sensor_pose(), sim.time(), *mapper);
     mapper->integrate(sim.last_scan(), sim.estimated_sensor_pose());
-    map_changed = map_changed.united(mapper->last_changed());
-    area.track(mapper->grid(), mapper->last_changed());
+    note_map_change(mapper->last_changed());
+  }
+
+  void note_map_change(const CellRect& changed) {
+    map_changed = map_changed.united(changed);
+    area.track(mapper->grid(), changed);
     map_dirty = true;
+  }
+
+  // Marks of moving obstacles that have left are set back to what the cells were before.
+  void take_back_moved_obstacles(double t) {
+    const std::vector<std::pair<Cell, CellState>> cells = eraser.take_back(t, mapper->grid());
+    if (cells.empty()) return;
+    result.moving_marks_taken_back += static_cast<long long>(cells.size());
+    note_map_change(mapper->reset_cells(cells));
   }
 
   void refresh_costmap() {
@@ -147,11 +169,27 @@ struct ExplorationTrial::Impl {
     return false;
   }
 
+  // Delayed goals whose time has come are candidates again; true while some delay still runs.
+  bool release_delayed(double t) {
+    bool pending = false;
+    for (BlacklistEntry& b : blacklist) {
+      if (!b.active || b.delayed_until == -kInf) continue;
+      if (t >= b.delayed_until) {
+        b.active = false;
+        b.delayed_until = -kInf;
+      } else {
+        pending = true;
+      }
+    }
+    return pending;
+  }
+
   // Lifts the entries (with strikes to spare) that hide a reachable frontier; true if any did.
+  // Delayed entries come back by themselves, when their delay has run.
   bool pardon_blacklisted() {
     bool lifted = false;
     for (BlacklistEntry& b : blacklist) {
-      if (!b.active || b.strikes >= config.loop.max_strikes) continue;
+      if (!b.active || b.strikes >= config.loop.max_strikes || b.delayed_until > -kInf) continue;
       for (const Frontier& f : frontiers)
         if (f.reachable() && near(b, f)) {
           b.active = false;
@@ -175,13 +213,31 @@ struct ExplorationTrial::Impl {
     s.max_yaw_rad = std::max(s.max_yaw_rad, eyaw);
   }
 
+  // The robot's own velocity along the line to the nearest moving obstacle (its forward speed for
+  // a static contact): what it contributed to the impact.
+  double speed_toward_contact(bool dynamic) const {
+    const Pose2 p = sim.pose();
+    const double v = sim.velocity().v;
+    if (!dynamic) return v;
+    double best = kInf, toward = v;
+    for (const Pose2& o : sim.dynamic_obstacle_poses()) {
+      const Vec2 d = o.position() - p.position();
+      const double n = d.norm();
+      if (n < best && n > 1e-9) {
+        best = n;
+        toward = v * (std::cos(p.yaw) * d.x() + std::sin(p.yaw) * d.y()) / n;
+      }
+    }
+    return toward;
+  }
+
   void note_collisions() {
     const int dynamic = sim.dynamic_collisions();
     const int total = sim.collisions();
     while (static_cast<int>(result.collision_events.size()) < total) {
       const bool is_dynamic = dynamic > seen_dynamic_collisions;
       if (is_dynamic) ++seen_dynamic_collisions;
-      result.collision_events.push_back({sim.time(), sim.pose(), is_dynamic});
+      result.collision_events.push_back({sim.time(), sim.pose(), is_dynamic, speed_toward_contact(is_dynamic)});
     }
   }
 
@@ -251,7 +307,8 @@ struct ExplorationTrial::Impl {
     for (const Frontier& f : frontiers) {
       FrontierFate fate = f.reachable() ? FrontierFate::NotChosen : FrontierFate::NoPath;
       for (const BlacklistEntry& b : blacklist)
-        if (b.active && near(b, f)) fate = b.reason;
+        if (b.active && near(b, f))
+          fate = b.delayed_until > -kInf ? FrontierFate::DelayedByMovingObstacle : b.reason;
       out.push_back({f.centroid, f.goal, f.length_m, static_cast<int>(f.cells.size()), fate});
     }
     if (config.sim.obstacles.count > 0) mark_blocked_by_moving_obstacles(out);
@@ -332,6 +389,37 @@ struct ExplorationTrial::Impl {
     return os.str();
   }
 
+  // No selectable frontier is left, yet a delayed goal is due back (wait for it: patience bounds
+  // that), or marks of something moving are on the map and a corridor it stands in may open (wait
+  // up to loop.moving_obstacle_wait_s per stretch) instead of ending.
+  bool waiting_for_moving_obstacles(double t, bool delays_pending) {
+    const bool moving = eraser.moving_marks(mapper->grid()) > 0;
+    if (!delays_pending && !moving) {
+      stop_waiting(t);
+      return false;
+    }
+    if (waiting_since < 0.0) waiting_since = t;
+    return delays_pending || t - waiting_since < config.loop.moving_obstacle_wait_s;
+  }
+
+  void stop_waiting(double t) {
+    if (waiting_since < 0.0) return;
+    result.moving_obstacle_wait_s += t - waiting_since;
+    waiting_since = -1.0;
+  }
+
+  // Before the map is called complete: the marks of small objects it could not confirm go back
+  // to what they were, once per cell; if that opens a frontier, exploration goes on.
+  bool look_again_at_unchecked_marks() {
+    const std::vector<std::pair<Cell, CellState>> cells = eraser.take_back_unchecked(mapper->grid());
+    if (cells.empty()) return false;
+    result.moving_marks_taken_back += static_cast<long long>(cells.size());
+    note_map_change(mapper->reset_cells(cells));
+    no_frontier_since = -1.0;
+    force_select = true;
+    return true;
+  }
+
   // No selectable frontier is left: why (see EndReason)?
   EndReason why_no_frontier() const {
     bool reachable_left = false;
@@ -340,21 +428,53 @@ struct ExplorationTrial::Impl {
     return frontiers.empty() ? EndReason::NoFrontiers : EndReason::UnreachableFrontiers;
   }
 
+  // Whether a goal given up for `reason` is blocked by what moves: no path on the costmap, but one
+  // once the cells only moving obstacles marked are cleared; or no progress while such marks are on
+  // the map.
+  bool blocked_by_something_moving(FrontierFate reason, const Vec2& point) {
+    if (reason != FrontierFate::GivenUpNoPath && reason != FrontierFate::GivenUpStalled) return false;
+    const std::vector<std::size_t> marks = eraser.moving_mark_cells(mapper->grid());
+    if (marks.empty()) return false;
+    if (reason == FrontierFate::GivenUpStalled) return true;
+    refresh_costmap();
+    OccupancyGrid cleared = mapper->grid();
+    CellRect region;
+    for (const std::size_t i : marks) {
+      cleared.data[i] = OccupancyGrid::kFree;
+      const Cell c = cleared.geometry.cell(i);
+      region = region.united({c.x, c.y, c.x + 1, c.y + 1});
+    }
+    Costmap what_if = costmap;
+    inflater.inflate_region(cleared, region, what_if);
+    planner.plan(what_if, sim.estimated_pose().position(), point, what_if_plan);
+    return what_if_plan.ok();
+  }
+
   void give_up_goal(FrontierFate reason) {
     if (returning) {
       end_return(false);
       return;
     }
-    result.give_ups.push_back({sim.time(), goal->point, sim.pose().position(), reason});
+    const double t = sim.time();
     const double r2 = config.loop.blacklist_radius_m * config.loop.blacklist_radius_m;
-    auto again = std::find_if(blacklist.begin(), blacklist.end(),
+    auto entry = std::find_if(blacklist.begin(), blacklist.end(),
                               [&](const BlacklistEntry& b) { return (b.point - goal->point).squaredNorm() < r2; });
-    if (again != blacklist.end()) {
-      again->active = true;
-      ++again->strikes;
-      again->reason = reason;
+    if (entry == blacklist.end()) {
+      blacklist.push_back({goal->point, 0, true, reason});
+      entry = blacklist.end() - 1;
+    }
+    // Something moving may be what blocks the way: wait for it instead of striking.
+    const bool patient = entry->first_delay == -kInf || t - entry->first_delay < config.loop.moving_obstacle_patience_s;
+    const bool delay = patient && blocked_by_something_moving(reason, goal->point);
+    result.give_ups.push_back({t, goal->point, sim.pose().position(), reason, delay});
+    entry->active = true;
+    entry->reason = reason;
+    if (delay) {
+      if (entry->first_delay == -kInf) entry->first_delay = t;
+      entry->delayed_until = t + config.loop.moving_obstacle_delay_s;
     } else {
-      blacklist.push_back({goal->point, 1, true, reason});
+      ++entry->strikes;
+      entry->delayed_until = -kInf;
     }
     result.blacklist_points.push_back(goal->point);
     ++result.blacklisted;
@@ -420,6 +540,7 @@ struct ExplorationTrial::Impl {
     ++result.selections;
     const Pose2 pose = sim.estimated_pose();
     frontiers = detector.detect(mapper->grid(), costmap, pose);
+    const bool delays_pending = release_delayed(t);
     candidates.clear();
     for (const Frontier& f : frontiers)
       if (f.reachable() && !blacklisted(f)) candidates.push_back(f);
@@ -434,10 +555,14 @@ struct ExplorationTrial::Impl {
         return;
       }
       if (no_frontier_since < 0.0) no_frontier_since = t;
-      if (t - no_frontier_since >= config.loop.termination_confirm_s) end_exploration(why_no_frontier());
+      if (t - no_frontier_since < config.loop.termination_confirm_s) return;
+      if (waiting_for_moving_obstacles(t, delays_pending)) return;
+      if (look_again_at_unchecked_marks()) return;
+      end_exploration(why_no_frontier());
       return;
     }
     no_frontier_since = -1.0;
+    stop_waiting(t);
     const std::size_t best = *selection.chosen;
     const double best_h = selection.scores[best].h;
     if (!goal) {
@@ -564,6 +689,7 @@ struct ExplorationTrial::Impl {
     const double t = sim.time();
     record(t);
     if (t + 1e-9 >= next_map_update) {
+      take_back_moved_obstacles(t);
       refresh_costmap();
       check_plan(t);
       next_map_update = t + config.loop.map_update_period_s;
@@ -638,6 +764,7 @@ const char* to_string(FrontierFate fate) {
     case FrontierFate::GivenUpNoPath: return "given_up_no_path";
     case FrontierFate::GivenUpStalled: return "given_up_stalled";
     case FrontierFate::GivenUpUnobservable: return "given_up_unobservable";
+    case FrontierFate::DelayedByMovingObstacle: return "delayed_by_moving_obstacle";
     case FrontierFate::BelowMinimumSize: return "below_minimum_size";
     case FrontierFate::WallInterior: return "wall_interior";
   }

@@ -32,13 +32,19 @@ nlohmann::ordered_json why_it_ended(const TrialResult& r) {
   why["remaining_frontiers"] = frontiers;
   nlohmann::ordered_json give_ups = nlohmann::ordered_json::array();
   for (const GiveUpEvent& g : r.give_ups)
-    give_ups.push_back({{"t_s", g.t_s}, {"goal", xy(g.goal)}, {"robot", xy(g.robot)}, {"reason", to_string(g.reason)}});
+    give_ups.push_back({{"t_s", g.t_s},
+                        {"goal", xy(g.goal)},
+                        {"robot", xy(g.robot)},
+                        {"reason", to_string(g.reason)},
+                        {"delayed_by_moving_obstacle", g.delayed}});
   why["given_up"] = give_ups;
   nlohmann::ordered_json recoveries = nlohmann::ordered_json::array();
   for (const RecoveryEvent& e : r.recovery_events)
     recoveries.push_back(
         {{"t_s", e.t_s}, {"robot", xy(e.robot)}, {"trigger", e.start_blocked ? "start_blocked" : "no_progress"}});
   why["recoveries"] = recoveries;
+  why["moving_obstacles"] = {{"marks_taken_back", r.moving_marks_taken_back},
+                             {"waited_s", r.moving_obstacle_wait_s}};
   return why;
 }
 
@@ -64,7 +70,7 @@ nlohmann::ordered_json deterministic_fields(const TrialResult& r, const TrialInf
   nlohmann::ordered_json events = nlohmann::ordered_json::array();
   for (const CollisionEvent& e : r.collision_events)
     events.push_back({{"t_s", e.t_s}, {"x", e.pose.x}, {"y", e.pose.y}, {"yaw", e.pose.yaw},
-                      {"with", e.dynamic ? "dynamic" : "static"}});
+                      {"with", e.dynamic ? "dynamic" : "static"}, {"robot_speed_toward", e.robot_speed_toward}});
   j["collision_events"] = events;
   const MapAccuracy& m = r.map_accuracy;
   j["map_accuracy"] = {{"agreement_pct", m.agreement_pct},

@@ -13,8 +13,9 @@ namespace fhdrl::mapping_detail {
 /// OctoMap's conversion, kept in float so both backends add bit-identical increments.
 inline float logit(double p) { return static_cast<float>(std::log(p / (1.0 - p))); }
 
-/// Calls on_beam(end, is_hit) for every usable beam: end is the map-frame endpoint (metres) of a
-/// hit, pushed hit_extension along the beam, or the range_max point of a no-hit.
+/// Calls on_beam(end, is_hit, beam) for every usable beam: end is the map-frame endpoint (metres)
+/// of a hit, pushed hit_extension along the beam, or the range_max point of a no-hit; beam is its
+/// index in scan.ranges.
 template <class OnBeam>
 void for_each_beam(const LaserScan& scan, const Pose2& pose, double hit_extension, OnBeam&& on_beam) {
   const double range_max = scan.range_max;
@@ -23,16 +24,17 @@ void for_each_beam(const LaserScan& scan, const Pose2& pose, double hit_extensio
   const double first = pose.yaw + scan.angle_min;
   double c = std::cos(first), s = std::sin(first);
   const double ci = std::cos(scan.angle_increment), si = std::sin(scan.angle_increment);
-  for (const float r : scan.ranges) {
+  for (std::size_t beam = 0; beam < scan.ranges.size(); ++beam) {
+    const float r = scan.ranges[beam];
     const Vec2 dir(c, s);
     const double next_c = c * ci - s * si;
     s = s * ci + c * si;
     c = next_c;
     if (std::isnan(r) || r < scan.range_min) continue;
     if (std::isfinite(r) && r <= range_max) {
-      on_beam(Vec2(origin + (static_cast<double>(r) + hit_extension) * dir), true);
+      on_beam(Vec2(origin + (static_cast<double>(r) + hit_extension) * dir), true, beam);
     } else if (std::isfinite(range_max) && range_max > 0.0) {
-      on_beam(Vec2(origin + range_max * dir), false);
+      on_beam(Vec2(origin + range_max * dir), false, beam);
     }
   }
 }

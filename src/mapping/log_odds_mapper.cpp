@@ -1,6 +1,8 @@
 #include <fhdrl/core/grid_line.hpp>
 #include <fhdrl/mapping/log_odds_mapper.hpp>
 
+#include <fhdrl/core/error.hpp>
+
 #include "mapping/beam_model.hpp"
 
 #include <algorithm>
@@ -111,7 +113,7 @@ void LogOddsMapper::integrate(const LaserScan& scan, const Pose2& sensor_pose) {
   const Vec2 origin = sensor_pose.position();
   if (origin.allFinite() && std::isfinite(sensor_pose.yaw)) {
     // Endpoints first: a cell hit anywhere in this scan takes the hit and no miss.
-    mapping_detail::for_each_beam(scan, sensor_pose, hit_extension_, [&](const Vec2& end, bool hit) {
+    mapping_detail::for_each_beam(scan, sensor_pose, hit_extension_, [&](const Vec2& end, bool hit, std::size_t) {
       if (!hit) return;
       const Cell c = geometry_.cell_of(end);
       if (!geometry_.contains(c)) return;
@@ -122,9 +124,30 @@ void LogOddsMapper::integrate(const LaserScan& scan, const Pose2& sensor_pose) {
       apply(cell, i, hit_);
     });
     mapping_detail::for_each_beam(scan, sensor_pose, hit_extension_,
-                                  [&](const Vec2& end, bool) { trace_free(origin, end); });
+                                  [&](const Vec2& end, bool, std::size_t) { trace_free(origin, end); });
   }
   changed_ = changed_x0_ <= changed_x1_ ? CellRect{changed_x0_, changed_y0_, changed_x1_, changed_y1_} : CellRect{};
+}
+
+bool LogOddsMapper::saturated_free(std::size_t index) const {
+  return index < cells_.size() && grid_.data[index] == OccupancyGrid::kFree && cells_[index].log_odds <= min_;
+}
+
+CellRect LogOddsMapper::reset_cells(const std::vector<std::pair<Cell, CellState>>& cells) {
+  CellRect changed;
+  for (const auto& [c, state] : cells) {
+    if (state == CellState::Occupied)
+      throw ParameterError("reset_cells.state", "must be Unknown or Free, got Occupied");
+    if (!geometry_.contains(c)) continue;
+    const std::size_t i = geometry_.index(c);
+    const bool unknown = state == CellState::Unknown;
+    cells_[i].log_odds = unknown ? 0.0f : miss_;
+    const std::int8_t value = unknown ? OccupancyGrid::kUnknown : OccupancyGrid::kFree;
+    if (grid_.data[i] == value) continue;
+    grid_.data[i] = value;
+    changed = changed.united({c.x, c.y, c.x + 1, c.y + 1});
+  }
+  return changed;
 }
 
 }  // namespace fhdrl

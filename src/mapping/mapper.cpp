@@ -3,6 +3,8 @@
 #include <fhdrl/mapping/mapper.hpp>
 #include <fhdrl/mapping/octomap_mapper.hpp>
 
+#include "mapping/beam_model.hpp"
+
 namespace fhdrl {
 
 void MapperConfig::validate() const {
@@ -16,6 +18,17 @@ void MapperConfig::validate() const {
           "in (occupancy_threshold, 1)", clamp_max);
   require(hit_extension >= 0.0 && hit_extension <= 0.01, "MapperConfig.hit_extension", "in [0, 0.01] metres",
           hit_extension);
+}
+
+void hit_cells(const LaserScan& scan, const Pose2& sensor_pose, const GridGeometry& geometry,
+               const MapperConfig& config, std::vector<std::int64_t>& out) {
+  out.assign(scan.size(), -1);
+  if (!sensor_pose.position().allFinite() || !std::isfinite(sensor_pose.yaw)) return;
+  mapping_detail::for_each_beam(scan, sensor_pose, config.hit_extension, [&](const Vec2& end, bool hit, std::size_t beam) {
+    if (!hit) return;
+    const Cell c = geometry.cell_of(end);
+    if (geometry.contains(c)) out[beam] = static_cast<std::int64_t>(geometry.index(c));
+  });
 }
 
 std::unique_ptr<Mapper> make_mapper(const std::string& name, const GridGeometry& geometry,

@@ -15,7 +15,7 @@ using mapping_detail::logit;
 struct OctoMapMapper::Impl {
   Impl(const GridGeometry& g, const MapperConfig& config)
       : geometry(g), tree(g.resolution), grid(g, OccupancyGrid::kUnknown), threshold(logit(config.occupancy_threshold)),
-        hit_extension(config.hit_extension) {
+        miss(logit(config.prob_miss)), hit_extension(config.hit_extension) {
     tree.setProbHit(config.prob_hit);
     tree.setProbMiss(config.prob_miss);
     tree.setClampingThresMin(config.clamp_min);
@@ -23,6 +23,7 @@ struct OctoMapMapper::Impl {
     tree.setOccupancyThres(config.occupancy_threshold);
     tree.enableChangeDetection(true);
     key_offset = tree.coordToKey(0.0);
+    forgotten.assign(g.size(), 0);
     plane_key = tree.coordToKey(plane_z());
   }
 
@@ -55,7 +56,7 @@ struct OctoMapMapper::Impl {
     // then occupied beats free so every voxel is updated once per scan.
     free_keys.clear();
     occupied_keys.clear();
-    mapping_detail::for_each_beam(scan, pose, hit_extension, [&](const Vec2& end, bool hit) {
+    mapping_detail::for_each_beam(scan, pose, hit_extension, [&](const Vec2& end, bool hit, std::size_t) {
       const octomap::point3d e = to_tree(end);
       if (tree.computeRayKeys(sensor, e, ray)) {
         for (const octomap::OcTreeKey& k : ray)
@@ -65,13 +66,32 @@ struct OctoMapMapper::Impl {
       if (hit && tree.coordToKeyChecked(e, k) && on_grid(k)) occupied_keys.insert(k);
     });
     for (const octomap::OcTreeKey& k : occupied_keys) free_keys.erase(k);
+    // Cells reset_cells() set back to unknown hold log-odds 0, as a new node starts: they take
+    // this update as a first observation, and their grid value is recomputed below.
+    revived.clear();
+    if (forgotten_count > 0) {
+      for (const octomap::KeySet* keys : {&free_keys, &occupied_keys})
+        for (const octomap::OcTreeKey& k : *keys) {
+          const std::size_t i = geometry.index(cell_of(k));
+          if (!forgotten[i]) continue;
+          forgotten[i] = 0;
+          --forgotten_count;
+          revived.push_back(k);
+        }
+    }
     for (const octomap::OcTreeKey& k : free_keys) tree.updateNode(k, false);
     for (const octomap::OcTreeKey& k : occupied_keys) tree.updateNode(k, true);
+    for (const octomap::OcTreeKey& k : revived) {
+      const Cell c = cell_of(k);
+      grid.at(c) = value_of(tree.search(k));
+      changed = changed.united({c.x, c.y, c.x + 1, c.y + 1});
+    }
 
     for (auto it = tree.changedKeysBegin(); it != tree.changedKeysEnd(); ++it) {
       const octomap::OcTreeKey& k = it->first;
       if (!on_grid(k)) continue;
       const Cell c = cell_of(k);
+      if (forgotten[geometry.index(c)]) continue;
       const std::int8_t v = value_of(tree.search(k));
       std::int8_t& cell_value = grid.at(c);
       if (cell_value == v) continue;
@@ -86,11 +106,18 @@ struct OctoMapMapper::Impl {
   OccupancyGrid grid;
   CellRect changed;
   float threshold;
+  float miss;  // log-odds of one miss from unknown
   double hit_extension;
   octomap::key_type key_offset = 0;
   octomap::key_type plane_key = 0;
   octomap::KeyRay ray;
   octomap::KeySet free_keys, occupied_keys;
+  // Per cell: set back to unknown by reset_cells() and not observed since. OctoMap cannot delete
+  // one leaf safely (OcTreeBaseImpl::deleteNodeChild leaves an emptied parent's child array behind),
+  // so such a node stays in the tree at log-odds 0 and the grid calls it unknown.
+  std::vector<std::uint8_t> forgotten;
+  std::size_t forgotten_count = 0;
+  std::vector<octomap::OcTreeKey> revived;
 };
 
 OctoMapMapper::OctoMapMapper(const GridGeometry& geometry, const MapperConfig& config) {
@@ -106,12 +133,47 @@ OctoMapMapper& OctoMapMapper::operator=(OctoMapMapper&&) noexcept = default;
 void OctoMapMapper::integrate(const LaserScan& scan, const Pose2& sensor_pose) { impl_->integrate(scan, sensor_pose); }
 const OccupancyGrid& OctoMapMapper::grid() const { return impl_->grid; }
 CellRect OctoMapMapper::last_changed() const { return impl_->changed; }
+
+bool OctoMapMapper::saturated_free(std::size_t index) const {
+  const Impl& m = *impl_;
+  if (index >= m.grid.data.size() || m.grid.data[index] != OccupancyGrid::kFree) return false;
+  const octomap::OcTreeNode* node = m.tree.search(m.key_of(m.geometry.cell(index)));
+  return node != nullptr && node->getLogOdds() <= m.tree.getClampingThresMinLog();
+}
+
+CellRect OctoMapMapper::reset_cells(const std::vector<std::pair<Cell, CellState>>& cells) {
+  Impl& m = *impl_;
+  CellRect changed;
+  for (const auto& [c, state] : cells) {
+    if (state == CellState::Occupied)
+      throw ParameterError("reset_cells.state", "must be Unknown or Free, got Occupied");
+    if (!m.geometry.contains(c)) continue;
+    const octomap::OcTreeKey key = m.key_of(c);
+    const std::size_t i = m.geometry.index(c);
+    const bool unknown = state == CellState::Unknown;
+    if (m.tree.search(key) != nullptr || !unknown) m.tree.setNodeValue(key, unknown ? 0.0f : m.miss);
+    if (unknown && !m.forgotten[i] && m.tree.search(key) != nullptr) {
+      m.forgotten[i] = 1;
+      ++m.forgotten_count;
+    } else if (!unknown && m.forgotten[i]) {
+      m.forgotten[i] = 0;
+      --m.forgotten_count;
+    }
+    const std::int8_t v = m.forgotten[i] ? OccupancyGrid::kUnknown : m.value_of(m.tree.search(key));
+    std::int8_t& cell_value = m.grid.at(c);
+    if (cell_value == v) continue;
+    cell_value = v;
+    changed = changed.united({c.x, c.y, c.x + 1, c.y + 1});
+  }
+  m.tree.resetChangeDetection();
+  return changed;
+}
 std::size_t OctoMapMapper::leaf_count() const { return impl_->tree.getNumLeafNodes(); }
 
 std::optional<float> OctoMapMapper::log_odds(Cell c) const {
   if (!impl_->geometry.contains(c)) return std::nullopt;
   const octomap::OcTreeNode* node = impl_->tree.search(impl_->key_of(c));
-  if (node == nullptr) return std::nullopt;
+  if (node == nullptr || impl_->forgotten[impl_->geometry.index(c)]) return std::nullopt;
   return node->getLogOdds();
 }
 

@@ -126,6 +126,32 @@ TEST(ExplorationTrial, ScenarioOneCompletes) {
 
 // --- the failure modes explore_lite users reported (docs/design/references.md, "explore_lite failure modes") ---
 
+// Scenario II with six moving obstacles, seed 4: one of them crosses the start room's door while the
+// robot first looks at it, and its marks seal the room (8.6 % explored) unless they are taken back.
+TEST(MovingObstacles, MarksOfWhatMovedAreTakenBackAndTheRunCompletes) {
+  const LoadedMap map = load_map(data_dir() + "/maps/scenario2.yaml");
+  ExplorationConfig config = fast_config();
+  config.selector = "nf";
+  config.sim.obstacles.count = 6;
+  const std::uint64_t seed = 4;
+  const Pose2 start = default_start_pose(map.grid, config, seed);
+  {
+    ExplorationConfig off = config;
+    off.moved_obstacles.enabled = false;
+    ExplorationTrial trial(map.grid, off, start, seed);
+    const TrialResult& r = trial.run();
+    EXPECT_FALSE(r.completed) << "without the eraser the map stays sealed: " << r.exploration_rate << " %";
+    EXPECT_LT(r.exploration_rate, 50.0);
+    EXPECT_EQ(r.moving_marks_taken_back, 0);
+  }
+  ExplorationTrial trial(map.grid, config, start, seed);
+  const TrialResult& r = trial.run();
+  EXPECT_TRUE(r.completed) << to_string(r.end_reason) << " at " << r.exploration_rate << " %";
+  EXPECT_GE(r.exploration_rate, 97.0);
+  EXPECT_GT(r.moving_marks_taken_back, 0);
+  for (const CollisionEvent& e : r.collision_events) EXPECT_TRUE(e.dynamic) << "no static contact at t = " << e.t_s;
+}
+
 TEST(FailureModes, UnreachableFrontierBehindNarrowGapEndsTheRun) {
   // The lidar sees through a 0.3 m gap into a second room the robot cannot enter: the frontier
   // there is unreachable, the run still ends (completed) and never collides trying.

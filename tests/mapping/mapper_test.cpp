@@ -189,6 +189,42 @@ TEST_P(MapperTest, RandomBeamsTraverseExactlyTheCellsTheSegmentCrosses) {
   }
 }
 
+TEST_P(MapperTest, ResetCellsSetsCellsBackToUnknownOrToOneMiss) {
+  auto m = make();
+  m->integrate(single_beam(0.0, 0.5f), kSensor);  // hit at x = 0.65: cell (6, 2); misses on (1..5, 2)
+  ASSERT_EQ(m->grid().at({6, 2}), OccupancyGrid::kOccupied);
+  ASSERT_EQ(m->grid().at({4, 2}), OccupancyGrid::kFree);
+  const CellRect changed = m->reset_cells({{{6, 2}, CellState::Unknown}, {{5, 2}, CellState::Unknown}});
+  EXPECT_EQ(m->grid().at({6, 2}), OccupancyGrid::kUnknown);
+  EXPECT_EQ(m->grid().at({5, 2}), OccupancyGrid::kUnknown);
+  EXPECT_FALSE(log_odds_of(*m, {6, 2}).has_value()) << "never observed again";
+  EXPECT_EQ(changed.x0, 5);
+  EXPECT_EQ(changed.x1, 7);
+  EXPECT_EQ(changed.y0, 2);
+  EXPECT_EQ(changed.y1, 3);
+  // Hit the cell up to the clamp, then set it free: one miss of evidence, as from unknown.
+  for (int k = 0; k < 6; ++k) m->integrate(single_beam(0.0, 0.5f), kSensor);
+  m->reset_cells({{{6, 2}, CellState::Free}});
+  EXPECT_EQ(m->grid().at({6, 2}), OccupancyGrid::kFree);
+  EXPECT_NEAR(*log_odds_of(*m, {6, 2}), kMiss, 1e-5);
+  EXPECT_TRUE(m->reset_cells({{{6, 2}, CellState::Free}, {{40, 40}, CellState::Unknown}}).empty())
+      << "no change, and cells off the grid are skipped";
+  EXPECT_THROW(m->reset_cells({{{6, 2}, CellState::Occupied}}), ParameterError);
+}
+
+TEST_P(MapperTest, SaturatedFreeOnlyAtTheLowerClamp) {
+  auto m = make();
+  const std::size_t traced = kGeometry.index({4, 2}), hit = kGeometry.index({6, 2});
+  // Each scan is one miss on the traced cell: -0.405 per scan, clamped at -2.0 after five.
+  for (int k = 1; k <= 5; ++k) {
+    m->integrate(single_beam(0.0, 0.5f), kSensor);
+    EXPECT_EQ(m->saturated_free(traced), kMiss * k <= kMin) << "after " << k << " scans";
+  }
+  EXPECT_TRUE(m->saturated_free(traced));
+  EXPECT_FALSE(m->saturated_free(hit)) << "occupied";
+  EXPECT_FALSE(m->saturated_free(kGeometry.index({9, 4}))) << "unknown";
+}
+
 INSTANTIATE_TEST_SUITE_P(Backends, MapperTest, ::testing::Values("logodds", "octomap"),
                          [](const auto& info) { return info.param; });
 

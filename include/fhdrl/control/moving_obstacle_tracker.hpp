@@ -74,6 +74,10 @@ class MovingObstacleTracker {
   const std::vector<Vec2>& points() const { return points_; }
   /// Per beam of the last scan: whether its return belongs to a moving track's blob.
   const std::vector<std::uint8_t>& moving_beams() const { return moving_beams_; }
+  /// Per beam of the last scan: the id of the track (moving or not yet) whose blob the return
+  /// belongs to, or -1 for a return on a wall, furniture or noise. A map that remembers which
+  /// track left which mark can take the marks back once that track turns out to move.
+  const std::vector<std::int64_t>& beam_tracks() const { return beam_tracks_; }
   const MovingObstacleTrackerConfig& config() const { return config_; }
 
  private:
@@ -98,6 +102,7 @@ class MovingObstacleTracker {
   std::vector<Vec2> points_;               // map-frame return of each beam (valid where hit_)
   std::vector<std::uint8_t> hit_;
   std::vector<std::uint8_t> moving_beams_;
+  std::vector<std::int64_t> beam_tracks_;
   std::vector<int> blob_track_;            // per blob: the track index it went to
   std::vector<std::uint8_t> track_taken_;  // per track: matched in this update
   struct Pair {

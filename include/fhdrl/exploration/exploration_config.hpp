@@ -2,6 +2,7 @@
 /// Everything one exploration trial is configured by, with the defaults of `fhdrl_explore`.
 #include <fhdrl/control/regulated_pure_pursuit.hpp>
 #include <fhdrl/control/td3_controller.hpp>
+#include <fhdrl/exploration/moved_obstacle_eraser.hpp>
 #include <fhdrl/frontier/frontier_detector.hpp>
 #include <fhdrl/mapping/mapper.hpp>
 #include <fhdrl/planning/astar.hpp>
@@ -47,6 +48,16 @@ struct LoopConfig {
   /// After exploration ends (by anything but the time limit), drive back to the start pose; the
   /// return's time and distance are reported apart (TrialResult::return_home).
   bool return_to_start = false;
+  /// Moving obstacles: a goal given up while something moving blocks it is delayed, not struck.
+  /// Blocked means: no path, but one once the marks of what moves (MovedObstacleEraser) are
+  /// cleared; or no progress while such marks are on the map. A delayed goal is a candidate again
+  /// after moving_obstacle_delay_s, and the loop waits for it rather than end; a goal is delayed
+  /// for at most moving_obstacle_patience_s after its first delay, then struck as any other.
+  double moving_obstacle_delay_s = 10.0;
+  double moving_obstacle_patience_s = 300.0;
+  /// When no selectable frontier is left while marks of something moving are on the map (a
+  /// corridor it stands in may open), the loop waits up to this long, seconds, before it ends.
+  double moving_obstacle_wait_s = 30.0;
   double timeline_period_s = 1.0;    ///< timeline sampling period, seconds (1 Hz)
   double trajectory_spacing_m = 0.05;///< trajectory points at least this far apart, metres
   /// Throws ParameterError naming the field and the bad value.
@@ -67,6 +78,8 @@ struct ExplorationConfig {
   /// its goal_tolerance from controller.goal_tolerance.
   Td3ControllerConfig td3;
   LoopConfig loop;
+  /// Taking back the marks moving obstacles leave in the map (see MovedObstacleEraser).
+  MovedObstacleEraserConfig moved_obstacles;
 
   /// Fills every number that restates the robot (sim.robot) from it: the costmap's inscribed
   /// radius, the controllers' collision discs, speed and acceleration limits, and the copies of the

@@ -28,6 +28,10 @@ struct CollisionEvent {
   double t_s = 0.0;      ///< simulated seconds
   Pose2 pose;            ///< robot, ground truth, map frame
   bool dynamic = false;  ///< with a moving obstacle (else a wall or static obstacle)
+  /// m/s: the robot's own velocity along the line to the nearest moving obstacle's centre at the
+  /// contact (positive: driving into it; a robot that stood still or backed away reads <= 0).
+  /// Static contacts: the robot's forward speed.
+  double robot_speed_toward = 0.0;
 };
 
 /// Why a trial ended (or that it has not yet). Whether it ended *completed* is TrialResult::completed.
@@ -52,12 +56,13 @@ enum class FrontierFate {
   GivenUpNoPath,            ///< given up on: the planner found no path to it
   GivenUpStalled,           ///< given up on: no progress toward it, recoveries spent
   GivenUpUnobservable,      ///< given up on: reached, yet it did not go away
+  DelayedByMovingObstacle,  ///< given up while something moving was on the map: a candidate again later
   BelowMinimumSize,         ///< shorter than frontier.min_size_m: never a candidate
   WallInterior,             ///< mostly along walls (frontier.max_wall_contact_fraction): never a candidate
 };
 
 /// "not_chosen", "no_path", "blocked_by_moving_obstacle", "given_up_no_path", "given_up_stalled",
-/// "given_up_unobservable", "below_minimum_size", "wall_interior".
+/// "given_up_unobservable", "delayed_by_moving_obstacle", "below_minimum_size", "wall_interior".
 const char* to_string(FrontierFate fate);
 
 /// A frontier on the robot's map when the trial ended (map frame, metres).
@@ -75,6 +80,9 @@ struct GiveUpEvent {
   Vec2 goal{0.0, 0.0};          ///< map frame
   Vec2 robot{0.0, 0.0};         ///< where the robot was, map frame
   FrontierFate reason = FrontierFate::GivenUpStalled;  ///< one of the GivenUp* fates
+  /// Something moving was on the robot's map: the goal is delayed (a candidate again after
+  /// loop.moving_obstacle_delay_s), not struck.
+  bool delayed = false;
 };
 
 /// A recovery sequence (wait, back up, spin) the loop ran.
@@ -142,6 +150,8 @@ struct TrialResult {
   std::vector<GiveUpEvent> give_ups;                   ///< in order
   std::vector<RecoveryEvent> recovery_events;          ///< in order
   ReturnResult return_home;
+  long long moving_marks_taken_back = 0;  ///< map cells set back after a moving obstacle left (MovedObstacleEraser)
+  double moving_obstacle_wait_s = 0.0;    ///< seconds the loop waited to end while marks of moving obstacles were on the map
   MapAccuracy map_accuracy;           ///< when exploration ended
   LocalizationStats localization;     ///< until exploration ended
 };

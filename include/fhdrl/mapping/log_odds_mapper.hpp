@@ -20,6 +20,8 @@ class LogOddsMapper final : public Mapper {
   const OccupancyGrid& grid() const override { return grid_; }
   /// Bounding box (cells) of the cells whose grid() value changed in the last integrate().
   CellRect last_changed() const override { return changed_; }
+  bool saturated_free(std::size_t index) const override;
+  CellRect reset_cells(const std::vector<std::pair<Cell, CellState>>& cells) override;
   std::string name() const override { return "logodds"; }
 
   /// Log-odds of a cell (natural log of p / (1 - p)), or nullopt if it was never observed or lies off the grid.

@@ -14,8 +14,11 @@
 #include <fhdrl/core/occupancy_grid.hpp>
 #include <fhdrl/core/types.hpp>
 
+#include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace fhdrl {
 
@@ -44,9 +47,23 @@ class Mapper {
   virtual const OccupancyGrid& grid() const = 0;
   /// Bounding box (cells) of the cells whose grid() value changed in the last integrate(); empty if none.
   virtual CellRect last_changed() const = 0;
+  /// Whether a cell (row-major index) is free with the most evidence the clamp allows (log-odds
+  /// at clamp_min): seen free by many scans, so that a hit there now means something moved in.
+  virtual bool saturated_free(std::size_t index) const = 0;
+  /// Sets each cell back to never observed (CellState::Unknown) or to free as after one miss
+  /// (CellState::Free); an Occupied target is a ParameterError. This is how a map takes back the
+  /// marks a moving obstacle left where no later beam passes. Cells off the grid are skipped.
+  /// Returns the bounding box of the cells whose grid() value changed (empty if none).
+  virtual CellRect reset_cells(const std::vector<std::pair<Cell, CellState>>& cells) = 0;
   /// "logodds" or "octomap".
   virtual std::string name() const = 0;
 };
+
+/// Per beam of `scan` taken at sensor_pose: the index (geometry.index) of the cell its hit marks
+/// under the shared beam model (the endpoint pushed config.hit_extension along the beam), or -1 for
+/// a beam that marks no cell (no hit, ignored, or off the grid). Written into `out`, resized.
+void hit_cells(const LaserScan& scan, const Pose2& sensor_pose, const GridGeometry& geometry,
+               const MapperConfig& config, std::vector<std::int64_t>& out);
 
 /// A mapper by name ("logodds" | "octomap") over the given geometry (cells, metres, map frame).
 /// Throws ParameterError for an unknown name, a bad config or an empty geometry.

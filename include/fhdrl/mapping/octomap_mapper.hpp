@@ -29,13 +29,16 @@ class OctoMapMapper final : public Mapper {
   /// Bounding box (cells) of the cells whose grid() value changed in the last integrate(),
   /// found from OctoMap's own change detection.
   CellRect last_changed() const override;
+  bool saturated_free(std::size_t index) const override;
+  CellRect reset_cells(const std::vector<std::pair<Cell, CellState>>& cells) override;
   std::string name() const override { return "octomap"; }
 
   /// Log-odds of the voxel at a cell, or nullopt if unknown or off the grid.
   std::optional<float> log_odds(Cell c) const;
   /// Number of leaf voxels in the tree.
   std::size_t leaf_count() const;
-  /// Writes the tree as an OctoMap binary .bt file (shifted frame, see the file comment).
+  /// Writes the tree as an OctoMap binary .bt file (shifted frame, see the file comment). A cell
+  /// reset_cells() set back to unknown and not observed since is a node at log-odds 0 there.
   /// Throws FileError naming the path when it cannot be written.
   void write_bt(const std::string& path) const;
 
