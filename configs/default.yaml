@@ -174,6 +174,31 @@ moved_obstacles:               # take back the marks moving obstacles leave wher
     free_space_scans: 8
     free_margin: 0.15
     min_radius: 0.1
+dynamic_shield:                # on every command the loop sends (classical controller, recoveries, waiting); td3 has its own
+  enabled: true
+  horizon_s: 2.0             # s a command is held in the prediction
+  time_step: 0.1             # s between predicted poses
+  robot_radius: 0.21         # m, from robot.footprint_radius
+  margin: 0.05               # m beyond robot + obstacle radius that counts as contact
+  static_margin: 0.01        # m beyond the robot radius for any other lidar return
+  static_range: 1.5          # m: other returns farther than this are ignored
+  speed_steps: 4             # forward speeds in the command grid
+  reverse_steps: 2           # reverse speeds the shield may pick, down to -controller.max_linear_vel
+  omega_steps: 4             # turn rates: 2 * omega_steps + 1 values
+  tracker:
+    segment_gap: 0.15
+    max_blob_width: 0.5
+    min_blob_beams: 2
+    occlusion_step: 0.1
+    gate: 0.3
+    max_speed: 0.8
+    velocity_window: 5
+    min_speed: 0.06
+    min_age: 3
+    max_missed: 2
+    free_space_scans: 8
+    free_margin: 0.15
+    min_radius: 0.1
 loop:
   control_hz: 20.0
   map_update_period_s: 0.5
@@ -196,6 +221,6 @@ loop:
   return_to_start: false       # drive back to the start pose after exploring (--return-home)
   moving_obstacle_delay_s: 10.0  # s before a goal blocked by something moving is a candidate again (delayed, not struck)
   moving_obstacle_patience_s: 300.0  # s after its first delay that a goal may still be delayed
-  moving_obstacle_wait_s: 30.0 # s the run waits before ending while marks of something moving are on the map
+  moving_obstacle_wait_s: 30.0 # s the run waits before ending while only marks of something moving block a frontier
   timeline_period_s: 1.0       # s between timeline rows
   trajectory_spacing_m: 0.05   # m between trajectory points

@@ -34,6 +34,7 @@ void bind_rows(nb::module_& m) {
       .def_ro("distance_m", &TrialRow::distance_m)
       .def_ro("exploration_rate", &TrialRow::exploration_rate)
       .def_ro("collisions", &TrialRow::collisions)
+      .def_ro("dynamic_collisions", &TrialRow::dynamic_collisions)
       .def_ro("goals", &TrialRow::goals)
       .def_ro("blacklisted", &TrialRow::blacklisted)
       .def_ro("recoveries", &TrialRow::recoveries)

@@ -38,6 +38,8 @@ void copy_outcome(const TrialResult& result, TrialRow& row) {
   row.distance_m = result.distance_m;
   row.exploration_rate = result.exploration_rate;
   row.collisions = result.collisions;
+  row.dynamic_collisions = 0;
+  for (const CollisionEvent& e : result.collision_events) row.dynamic_collisions += e.dynamic;
   row.goals = result.goals;
   row.blacklisted = result.blacklisted;
   row.recoveries = result.recoveries;
@@ -48,7 +50,7 @@ void mark_failed(const std::string& message, TrialRow& row) {
   row.completed = false;
   row.end_reason.clear();
   row.time_s = row.distance_m = row.exploration_rate = 0.0;
-  row.collisions = row.goals = row.blacklisted = row.recoveries = 0;
+  row.collisions = row.dynamic_collisions = row.goals = row.blacklisted = row.recoveries = 0;
   row.failed = true;
   row.error = message;
 }

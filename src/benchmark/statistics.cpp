@@ -13,7 +13,7 @@ MethodMapStats group_stats(const std::vector<TrialRow>& rows, const std::string&
   MethodMapStats s;
   s.method = method;
   s.map = map;
-  std::vector<double> d, t, e, c;
+  std::vector<double> d, t, e, c, m;
   for (const TrialRow& r : rows) {
     if (r.method != method || r.map != map) continue;
     ++s.trials;
@@ -26,11 +26,13 @@ MethodMapStats group_stats(const std::vector<TrialRow>& rows, const std::string&
     t.push_back(r.time_s);
     e.push_back(r.exploration_rate);
     c.push_back(r.collisions);
+    if (r.time_s > 0.0) m.push_back(100.0 * r.dynamic_collisions / r.time_s);
   }
   s.distance_m = sample_stats(d);
   s.time_s = sample_stats(t);
   s.exploration_rate = sample_stats(e);
   s.collisions = sample_stats(c);
+  s.moving_collisions_per_100s = sample_stats(m);
   return s;
 }
 

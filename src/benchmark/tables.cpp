@@ -150,7 +150,8 @@ std::string table_markdown(const std::vector<MethodMapStats>& stats, const std::
   const Quantity quantities[] = {{"Distance travelled (m)", &MethodMapStats::distance_m, 2},
                                  {"Exploration time (simulated s)", &MethodMapStats::time_s, 1},
                                  {"Exploration rate (%)", &MethodMapStats::exploration_rate, 1},
-                                 {"Collisions (contact episodes per trial)", &MethodMapStats::collisions, 2}};
+                                 {"Collisions (contact episodes per trial)", &MethodMapStats::collisions, 2},
+                                 {"Collisions with moving obstacles per 100 simulated s", &MethodMapStats::moving_collisions_per_100s, 2}};
   for (const Quantity& q : quantities) quantity_block(md, q, stats, methods, maps);
   ratio_block(md, stats, methods, maps, with_reference);
   paper_block(md, stats, methods, maps);
@@ -160,7 +161,8 @@ std::string table_markdown(const std::vector<MethodMapStats>& stats, const std::
 std::string table_csv(const std::vector<MethodMapStats>& stats) {
   std::string out = csv_row({"method", "map", "trials", "failed", "completed", "distance_avg", "distance_min", "distance_max",
                              "distance_sd", "time_avg", "time_min", "time_max", "time_sd", "rate_avg", "rate_min", "rate_max",
-                             "rate_sd", "collisions_avg", "collisions_max", "distance_ratio_nf", "time_ratio_nf"});
+                             "rate_sd", "collisions_avg", "collisions_max", "distance_ratio_nf", "time_ratio_nf",
+                             "moving_collisions_per_100s_avg", "moving_collisions_per_100s_max"});
   const auto four = [](const SampleStats& v, std::vector<std::string>& into) {
     for (const double x : {v.mean, v.min, v.max, v.stddev}) into.push_back(format_general(x));
   };
@@ -173,6 +175,8 @@ std::string table_csv(const std::vector<MethodMapStats>& stats) {
     row.push_back(format_general(s.collisions.max));
     row.push_back(s.distance_ratio_nf ? format_general(*s.distance_ratio_nf) : "");
     row.push_back(s.time_ratio_nf ? format_general(*s.time_ratio_nf) : "");
+    row.push_back(format_general(s.moving_collisions_per_100s.mean));
+    row.push_back(format_general(s.moving_collisions_per_100s.max));
     out += csv_row(row);
   }
   return out;

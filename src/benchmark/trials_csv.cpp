@@ -38,7 +38,8 @@ std::vector<std::string> row_fields(const TrialRow& r) {
           r.controller,
           r.end_reason,
           r.error,
-          r.map_path};
+          r.map_path,
+          std::to_string(r.dynamic_collisions)};
 }
 
 // Index of wall_s and map_path in row_fields: the two fields a rerun need not reproduce.
@@ -100,6 +101,7 @@ class RowReader {
     r.goals = static_cast<int>(number("goals"));
     r.blacklisted = static_cast<int>(number("blacklisted"));
     if (has("recoveries")) r.recoveries = static_cast<int>(number("recoveries"));
+    if (has("dynamic_collisions")) r.dynamic_collisions = static_cast<int>(number("dynamic_collisions"));
     r.wall_s = number("wall_s");
     r.error = text("error");
     return r;
@@ -152,7 +154,7 @@ TrialKey trial_key(const TrialRow& row) { return {row.map, row.method, row.seed}
 std::vector<std::string> trial_csv_columns() {
   return {"map",        "method", "seed",     "status",     "completed", "time_s",     "distance_m",
           "exploration_rate", "collisions", "goals", "blacklisted", "recoveries", "wall_s", "selector",
-          "controller", "end_reason", "error", "map_path"};
+          "controller", "end_reason", "error", "map_path", "dynamic_collisions"};
 }
 
 std::string trial_csv_header() { return csv_row(trial_csv_columns()); }

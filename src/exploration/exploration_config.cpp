@@ -63,6 +63,7 @@ void ExplorationConfig::derive_from_robot() {
     c->footprint_width = r.disc_footprint ? 0.0 : r.width;
   }
   td3.dynamic_shield.robot_radius = r.footprint_radius;
+  shield.robot_radius = r.footprint_radius;
   td3.goal_tolerance = controller.goal_tolerance;
 }
 
@@ -123,6 +124,7 @@ void ExplorationConfig::validate() const {
   td3.validate();
   loop.validate();
   moved_obstacles.validate();
+  shield.validate();
   const double steps = sim.physics_hz / loop.control_hz;
   require(std::abs(steps - std::round(steps)) < 1e-9 && steps >= 1.0, "loop.control_hz",
           "a divisor of sim.physics_hz (" + std::to_string(sim.physics_hz) + ")", loop.control_hz);
@@ -234,14 +236,15 @@ void add_tracker_fields(FieldTable& t, const std::string& tk, MovingObstacleTrac
   t.add(tk, "min_radius", k.min_radius);
 }
 
+void add_shield_fields(FieldTable& t, const std::string& s, DynamicShieldConfig& d);
+
 void add_moved_obstacle_fields(FieldTable& t, MovedObstacleEraserConfig& m) {
   t.add("moved_obstacles", "enabled", m.enabled);
   t.add("moved_obstacles", "forget_after_s", m.forget_after_s);
   add_tracker_fields(t, "moved_obstacles.tracker", m.tracker);
 }
 
-void add_shield_fields(FieldTable& t, DynamicShieldConfig& d) {
-  const std::string s = "td3_controller.dynamic_shield";
+void add_shield_fields(FieldTable& t, const std::string& s, DynamicShieldConfig& d) {
   t.add(s, "enabled", d.enabled);
   t.add(s, "horizon_s", d.horizon_s);
   t.add(s, "time_step", d.time_step);
@@ -273,7 +276,7 @@ void add_td3_fields(FieldTable& t, Td3ControllerConfig& d) {
   t.add(s, "safety_horizon_s", d.safety_horizon_s);
   t.add(s, "safety_distance", d.safety_distance);
   add_collision_fields(t, s + ".collision", d.collision);
-  add_shield_fields(t, d.dynamic_shield);
+  add_shield_fields(t, "td3_controller.dynamic_shield", d.dynamic_shield);
 }
 
 void add_loop_fields(FieldTable& t, LoopConfig& l) {
@@ -314,6 +317,7 @@ FieldTable field_table(ExplorationConfig& c) {
   add_controller_fields(t, c.controller);
   add_td3_fields(t, c.td3);
   add_moved_obstacle_fields(t, c.moved_obstacles);
+  add_shield_fields(t, "dynamic_shield", c.shield);
   add_loop_fields(t, c.loop);
   return t;
 }

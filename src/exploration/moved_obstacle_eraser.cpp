@@ -27,7 +27,12 @@ void MovedObstacleEraser::observe(const LaserScan& scan, const Pose2& sensor_pos
     const auto id = static_cast<std::size_t>(t.id);
     if (id >= tracks_.size()) tracks_.resize(id + 1);
     TrackState& state = tracks_[id];
-    state.moving = state.moving || tracker_.is_moving(t);
+    if (!state.seen) {
+      state.seen = true;
+      state.first = t.position;
+    }
+    const double travelled = (t.position - state.first).norm();
+    state.moving = state.moving || (tracker_.is_moving(t) && travelled >= std::max(0.2, 2.0 * t.radius));
     saw_motion_ = saw_motion_ || state.moving;
     state.trusted = state.trusted || t.age >= tracker_.config().min_age;
     state.last_alive = time;
@@ -56,9 +61,8 @@ void MovedObstacleEraser::observe(const LaserScan& scan, const Pose2& sensor_pos
     }
     if (track != kNone && !m.checked) {
       m.track = track;
-    } else if (before == CellState::Free && mapper.saturated_free(i)) {
+    } else if (saw_motion_ && before == CellState::Free && mapper.saturated_free(i)) {
       m.track = kAppeared;
-      saw_motion_ = true;
     } else {
       m.track = kNone;
       continue;

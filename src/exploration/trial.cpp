@@ -1,3 +1,4 @@
+#include <fhdrl/control/dynamic_shield.hpp>
 #include <fhdrl/control/recovery.hpp>
 #include <fhdrl/control/regulated_pure_pursuit.hpp>
 #include <fhdrl/core/error.hpp>
@@ -55,6 +56,7 @@ struct ExplorationTrial::Impl {
   RecoverySequence recovery;
   ExplorableArea area;
   MovedObstacleEraser eraser;
+  DynamicShield shield;
   int steps_per_tick = 1;
   double dt = 0.05;
 
@@ -115,6 +117,8 @@ struct ExplorationTrial::Impl {
         recovery(make_default_recovery()),
         area(truth, start, config.inflation),
         eraser(truth.geometry, config.mapping, config.moved_obstacles),
+        shield(config.shield, CommandLimits{config.controller.max_linear_vel, config.controller.max_linear_vel,
+                                            config.controller.max_angular_vel}),
         home(start) {
     steps_per_tick = static_cast<int>(std::lround(config.sim.physics_hz / config.loop.control_hz));
     dt = 1.0 / config.loop.control_hz;
@@ -124,6 +128,7 @@ struct ExplorationTrial::Impl {
   }
 
   void integrate_scan() {
+    shield.observe(sim.last_scan(), sim.estimated_sensor_pose(), sim.time());
     eraser.observe(sim.last_scan(), sim.estimated_sensor_pose(), sim.time(), *mapper);
     mapper->integrate(sim.last_scan(), sim.estimated_sensor_pose());
     note_map_change(mapper->last_changed());
@@ -393,7 +398,7 @@ struct ExplorationTrial::Impl {
   // that), or marks of something moving are on the map and a corridor it stands in may open (wait
   // up to loop.moving_obstacle_wait_s per stretch) instead of ending.
   bool waiting_for_moving_obstacles(double t, bool delays_pending) {
-    const bool moving = eraser.moving_marks(mapper->grid()) > 0;
+    const bool moving = !delays_pending && frontier_behind_something_moving();
     if (!delays_pending && !moving) {
       stop_waiting(t);
       return false;
@@ -428,24 +433,44 @@ struct ExplorationTrial::Impl {
     return frontiers.empty() ? EndReason::NoFrontiers : EndReason::UnreachableFrontiers;
   }
 
-  // Whether a goal given up for `reason` is blocked by what moves: no path on the costmap, but one
-  // once the cells only moving obstacles marked are cleared; or no progress while such marks are on
-  // the map.
-  bool blocked_by_something_moving(FrontierFate reason, const Vec2& point) {
-    if (reason != FrontierFate::GivenUpNoPath && reason != FrontierFate::GivenUpStalled) return false;
+  // The map with the cells only moving obstacles marked cleared, and its costmap; false when no
+  // such cell is on the map.
+  bool without_moving_marks(OccupancyGrid& cleared, Costmap& what_if) {
     const std::vector<std::size_t> marks = eraser.moving_mark_cells(mapper->grid());
     if (marks.empty()) return false;
-    if (reason == FrontierFate::GivenUpStalled) return true;
     refresh_costmap();
-    OccupancyGrid cleared = mapper->grid();
+    cleared = mapper->grid();
     CellRect region;
     for (const std::size_t i : marks) {
       cleared.data[i] = OccupancyGrid::kFree;
       const Cell c = cleared.geometry.cell(i);
       region = region.united({c.x, c.y, c.x + 1, c.y + 1});
     }
-    Costmap what_if = costmap;
+    what_if = costmap;
     inflater.inflate_region(cleared, region, what_if);
+    return true;
+  }
+
+  // Whether a frontier not given up on would be reachable without the marks of what moves.
+  bool frontier_behind_something_moving() {
+    OccupancyGrid cleared;
+    Costmap what_if;
+    if (!without_moving_marks(cleared, what_if)) return false;
+    FrontierDetector probe(config.frontier);
+    for (const Frontier& f : probe.detect(cleared, what_if, sim.estimated_pose()))
+      if (f.reachable() && !blacklisted(f)) return true;
+    return false;
+  }
+
+  // Whether a goal given up for `reason` is blocked by what moves: no path on the costmap, but one
+  // once the cells only moving obstacles marked are cleared; or no progress while such marks are on
+  // the map.
+  bool blocked_by_something_moving(FrontierFate reason, const Vec2& point) {
+    if (reason != FrontierFate::GivenUpNoPath && reason != FrontierFate::GivenUpStalled) return false;
+    if (reason == FrontierFate::GivenUpStalled) return eraser.moving_marks(mapper->grid()) > 0;
+    OccupancyGrid cleared;
+    Costmap what_if;
+    if (!without_moving_marks(cleared, what_if)) return false;
     planner.plan(what_if, sim.estimated_pose().position(), point, what_if_plan);
     return what_if_plan.ok();
   }
@@ -614,7 +639,17 @@ struct ExplorationTrial::Impl {
     if (blocked || t - last_plan_time >= config.loop.replan_period_s) make_plan(t);
   }
 
+  // The command for this control period, through the shield against moving obstacles (unless the
+  // controller shields its own).
   void control(double t) {
+    choose_command(t);
+    if (done) return;
+    if (mode == Mode::Following && controller->shields_itself()) return;
+    command = shield.filter(command, sim.estimated_pose());
+    result.shield_interventions += shield.intervened();
+  }
+
+  void choose_command(double t) {
     const ControlInput in{sim.estimated_pose(), sim.velocity(), &costmap, &sim.last_scan(), dt, t};
     command = {};
     if (mode == Mode::Facing) {

@@ -44,7 +44,8 @@ nlohmann::ordered_json why_it_ended(const TrialResult& r) {
         {{"t_s", e.t_s}, {"robot", xy(e.robot)}, {"trigger", e.start_blocked ? "start_blocked" : "no_progress"}});
   why["recoveries"] = recoveries;
   why["moving_obstacles"] = {{"marks_taken_back", r.moving_marks_taken_back},
-                             {"waited_s", r.moving_obstacle_wait_s}};
+                             {"waited_s", r.moving_obstacle_wait_s},
+                             {"shield_interventions", r.shield_interventions}};
   return why;
 }
 

@@ -115,6 +115,9 @@ TEST(MovedObstacleEraser, KeepsAStandingBlobAndWalls) {
 TEST(MovedObstacleEraser, AHitInFirmlyFreeSpaceIsTakenBackToFree) {
   Rig rig;
   double t = 0.0;
+  // Something is seen moving first (the rule holds only in a world with moving things).
+  for (int k = 0; k <= 20; ++k, t += 0.2) rig.see(scan_of({{Vec2(3.0, 1.0 + 0.04 * k), 0.15}}), t);
+  ASSERT_TRUE(rig.eraser.saw_motion());
   // Six scans see free space up to the wall at x = 5 (every cell on the way saturates after five).
   for (int k = 0; k < 6; ++k, t += 0.2) rig.see(scan_of({}, 5.0), t);
   // Something wide (2 m: no blob, a wall-like return) stands at x = 3 for one scan, then is gone

@@ -32,6 +32,8 @@ struct MethodMapStats {
   SampleStats time_s;
   SampleStats exploration_rate;
   SampleStats collisions;
+  /// Per trial: collisions with moving obstacles per 100 simulated seconds of exploration.
+  SampleStats moving_collisions_per_100s;
   std::optional<double> distance_ratio_nf;  ///< mean distance / nf's mean distance on the map
   std::optional<double> time_ratio_nf;      ///< mean time / nf's mean time on the map
   /// Mean over the trials of distance / the reference tour's distance of the trial's seed (only

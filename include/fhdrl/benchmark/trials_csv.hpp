@@ -25,7 +25,8 @@ struct TrialRow {
   double time_s = 0.0;     ///< simulated seconds
   double distance_m = 0.0;
   double exploration_rate = 0.0;  ///< percent
-  int collisions = 0;
+  int collisions = 0;      ///< contact episodes, static and dynamic
+  int dynamic_collisions = 0;  ///< of those, with moving obstacles
   int goals = 0;
   int blacklisted = 0;
   int recoveries = 0;

@@ -36,6 +36,9 @@ class Controller {
   virtual ControlOutput compute(const ControlInput& in) = 0;
   /// Forgets the path and any internal state.
   virtual void reset() = 0;
+  /// Whether its commands already pass a shield against moving obstacles (DynamicShield), so a
+  /// caller need not filter them again.
+  virtual bool shields_itself() const { return false; }
 };
 
 }  // namespace fhdrl

@@ -82,6 +82,7 @@ class Td3Controller : public Controller {
   static std::unique_ptr<Td3Controller> from_file(const std::string& path, const Td3ControllerConfig& config = {});
 
   std::string name() const override { return "td3_policy"; }
+  bool shields_itself() const override { return config_.dynamic_shield.enabled; }
   /// Path in the map frame, metres; the last point is the goal.
   void set_path(const Path& path) override;
   /// One control step; command in the robot frame (m/s, rad/s). Needs in.scan (Blocked without).

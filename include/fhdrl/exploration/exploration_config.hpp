@@ -55,8 +55,8 @@ struct LoopConfig {
   /// for at most moving_obstacle_patience_s after its first delay, then struck as any other.
   double moving_obstacle_delay_s = 10.0;
   double moving_obstacle_patience_s = 300.0;
-  /// When no selectable frontier is left while marks of something moving are on the map (a
-  /// corridor it stands in may open), the loop waits up to this long, seconds, before it ends.
+  /// When no selectable frontier is left but one would be reachable without the marks of what
+  /// moves (a corridor an obstacle stands in), the loop waits up to this long, seconds, before it ends.
   double moving_obstacle_wait_s = 30.0;
   double timeline_period_s = 1.0;    ///< timeline sampling period, seconds (1 Hz)
   double trajectory_spacing_m = 0.05;///< trajectory points at least this far apart, metres
@@ -80,6 +80,15 @@ struct ExplorationConfig {
   LoopConfig loop;
   /// Taking back the marks moving obstacles leave in the map (see MovedObstacleEraser).
   MovedObstacleEraserConfig moved_obstacles;
+  /// The shield against moving obstacles the loop puts on every command it sends: the classical
+  /// controller's, the recoveries', and the robot's standing still while it waits (a stopped robot
+  /// is hit too). The TD3 controller's own (td3.dynamic_shield) filters its actions instead.
+  /// Reverse speeds go down to controller.max_linear_vel.
+  DynamicShieldConfig shield = [] {
+    DynamicShieldConfig s;
+    s.reverse_steps = 2;
+    return s;
+  }();
 
   /// Fills every number that restates the robot (sim.robot) from it: the costmap's inscribed
   /// radius, the controllers' collision discs, speed and acceleration limits, and the copies of the

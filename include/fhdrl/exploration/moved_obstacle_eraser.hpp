@@ -8,15 +8,19 @@
 /// free where it had been seen free, unknown otherwise) once nothing has hit it for forget_after_s,
 /// when the mark is known to come from something that moves:
 ///  - a track of the lidar blob tracker (MovingObstacleTracker) that is seen moving, now or at any
-///    time since it marked the cell;
+///    time since it marked the cell, and has moved its own width (at least 0.2 m) from where it was
+///    first seen: the end of a wall seen from a moving robot can pass the tracker's test for a
+///    while, but it does not travel;
 ///  - a track that was lost before the tracker could trust its velocity (seen for fewer than
 ///    tracker.min_age scans, typically at the edge of the lidar's range or through a door): what it
 ///    marked is unconfirmed, and goes back to being unseen until the robot looks again;
-///  - or a hit on a cell the map held free with all the evidence its clamp allows (seen free by
-///    many scans): walls do not appear in free space, so something moved in. A cell taken back
+///  - or, once some track has been seen moving (so the world has things that move), a hit on a
+///    cell the map held free with all the evidence its clamp allows (seen free by many scans):
+///    walls do not appear in free space, so something moved in. A cell taken back
 ///    this way is free at one miss's evidence, so a wall that really is there is kept the next time.
 /// Cells a wall-like return hit (one in no blob) are kept, and so is a blob that never moves (a
-/// table leg) where the cell had not been free for long.
+/// table leg) where the cell had not been free for long. Until some track has been seen moving,
+/// nothing is taken back at all: in a world where nothing moves, the map is the mapper's alone.
 #include <fhdrl/control/moving_obstacle_tracker.hpp>
 #include <fhdrl/core/laser_scan.hpp>
 #include <fhdrl/core/occupancy_grid.hpp>
@@ -61,7 +65,8 @@ class MovedObstacleEraser {
   int moving_marks(const OccupancyGrid& map) const;
   /// The same cells as a list (row-major indices), for clearing them in a what-if map.
   std::vector<std::size_t> moving_mark_cells(const OccupancyGrid& map) const;
-  /// Whether anything was seen to move: a track moving, or a hit in firmly free space.
+  /// Whether a track of the tracker was seen moving. Until then the eraser changes nothing: in a
+  /// world where nothing moves, the map is the mapper's alone.
   bool saw_motion() const { return saw_motion_; }
   /// Cells taken back since construction.
   long long taken_back() const { return taken_back_; }
@@ -78,12 +83,15 @@ class MovedObstacleEraser {
     bool checked = false;     // set back once by take_back_unchecked()
   };
   struct TrackState {
-    bool moving = false;   // seen moving at some time
+    bool moving = false;   // seen moving at some time (and moved its own width from where it was first seen)
+    bool seen = false;
+    Vec2 first{0.0, 0.0};  // where it was first seen
     bool trusted = false;  // lived min_age scans (its velocity could be trusted)
     double last_alive = 0.0;
   };
   // Whether a mark of `track` comes from something that moved or was never confirmed.
   bool transient(std::int64_t track) const {
+    if (!saw_motion_) return false;
     if (track == kAppeared) return true;
     if (track < 0 || static_cast<std::size_t>(track) >= tracks_.size()) return false;
     const TrackState& s = tracks_[static_cast<std::size_t>(track)];
