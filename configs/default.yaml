@@ -160,6 +160,7 @@ td3_controller:                # --controller td3 (observation layout: from the 
 moved_obstacles:               # take back the marks moving obstacles leave where no later beam passes
   enabled: true
   forget_after_s: 1.0          # s a moving track's mark goes without a hit before it is set back (free or unknown)
+  recent_s: 30.0               # s: cells occupied this recently may be something moving ("blocked by something moving?")
   tracker:                     # the lidar blob tracker that tells what moves (as td3_controller.dynamic_shield.tracker)
     segment_gap: 0.15
     max_blob_width: 0.5

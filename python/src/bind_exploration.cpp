@@ -95,7 +95,18 @@ void bind_result(nb::module_& m) {
       .def_prop_ro("return_home", [](const TrialResult& r) {
         return std::make_tuple(r.return_home.attempted, r.return_home.reached, r.return_home.time_s,
                                r.return_home.distance_m);
-      }, "(attempted, reached, time_s, distance_m) of the drive back to the start (loop.return_to_start).");
+      }, "(attempted, reached, time_s, distance_m) of the drive back to the start (loop.return_to_start).")
+      .def_prop_ro("dynamic_collisions", [](const TrialResult& r) {
+        int n = 0;
+        for (const CollisionEvent& e : r.collision_events) n += e.dynamic;
+        return n;
+      }, "Collisions with moving obstacles (of `collisions`).")
+      .def_ro("moving_marks_taken_back", &TrialResult::moving_marks_taken_back,
+              "Map cells set back after a moving obstacle left them (moved_obstacles section).")
+      .def_ro("moving_obstacle_wait_s", &TrialResult::moving_obstacle_wait_s,
+              "Seconds the loop waited to end for marks of moving obstacles to clear.")
+      .def_ro("shield_interventions", &TrialResult::shield_interventions,
+              "Control periods in which the loop's dynamic_shield replaced the command.");
 }
 
 std::string trial_summary(const ExplorationTrial& trial, const std::string& map, std::uint64_t seed, const Pose2& start,

@@ -241,6 +241,7 @@ void add_shield_fields(FieldTable& t, const std::string& s, DynamicShieldConfig&
 void add_moved_obstacle_fields(FieldTable& t, MovedObstacleEraserConfig& m) {
   t.add("moved_obstacles", "enabled", m.enabled);
   t.add("moved_obstacles", "forget_after_s", m.forget_after_s);
+  t.add("moved_obstacles", "recent_s", m.recent_s);
   add_tracker_fields(t, "moved_obstacles.tracker", m.tracker);
 }
 

@@ -3,12 +3,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace fhdrl {
 
 void MovedObstacleEraserConfig::validate() const {
   require(std::isfinite(forget_after_s) && forget_after_s >= 0.0 && forget_after_s <= 3600.0,
           "moved_obstacles.forget_after_s", "in [0, 3600] seconds", forget_after_s);
+  require(std::isfinite(recent_s) && recent_s >= 0.0 && recent_s <= 86400.0, "moved_obstacles.recent_s",
+          "in [0, 86400] seconds", recent_s);
   tracker.validate();
 }
 
@@ -16,7 +19,10 @@ MovedObstacleEraser::MovedObstacleEraser(const GridGeometry& geometry, const Map
                                          const MovedObstacleEraserConfig& config)
     : geometry_(geometry), mapping_(mapping), config_(config), tracker_(config.tracker) {
   config_.validate();
-  if (config_.enabled) marks_.assign(geometry.size(), Mark{});
+  if (config_.enabled) {
+    marks_.assign(geometry.size(), Mark{});
+    marked_at_.assign(geometry.size(), -std::numeric_limits<float>::infinity());
+  }
 }
 
 void MovedObstacleEraser::observe(const LaserScan& scan, const Pose2& sensor_pose, double time, const Mapper& mapper) {
@@ -46,6 +52,7 @@ void MovedObstacleEraser::observe(const LaserScan& scan, const Pose2& sensor_pos
     Mark& m = marks_[i];
     const std::int64_t track = beam < track_of.size() ? track_of[beam] : kNone;
     const CellState before = map.state(geometry_.cell(i));
+    if (before != CellState::Occupied) marked_at_[i] = static_cast<float>(time);
     if (before == CellState::Occupied) {
       if (m.track == kNone) continue;  // a wall the return stands on, or an old mark: it stays
       // The mark is renewed by any return: an obstacle beside a wall merges into the wall's
@@ -146,6 +153,15 @@ std::vector<std::size_t> MovedObstacleEraser::moving_mark_cells(const OccupancyG
     const Mark& m = marks_[i];
     if (transient(m.track) && map.data[i] == OccupancyGrid::kOccupied) out.push_back(i);
   }
+  return out;
+}
+
+std::vector<std::size_t> MovedObstacleEraser::possibly_moving_cells(const OccupancyGrid& map, double time) const {
+  std::vector<std::size_t> out = moving_mark_cells(map);
+  if (!config_.enabled || !saw_motion_) return out;
+  const float since = static_cast<float>(time - config_.recent_s);
+  for (std::size_t i = 0; i < map.data.size(); ++i)
+    if (map.data[i] == OccupancyGrid::kOccupied && marked_at_[i] >= since) out.push_back(i);
   return out;
 }
 

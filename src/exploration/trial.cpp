@@ -433,10 +433,10 @@ struct ExplorationTrial::Impl {
     return frontiers.empty() ? EndReason::NoFrontiers : EndReason::UnreachableFrontiers;
   }
 
-  // The map with the cells only moving obstacles marked cleared, and its costmap; false when no
-  // such cell is on the map.
+  // The map with the cells that may hold something moving (MovedObstacleEraser::
+  // possibly_moving_cells) cleared, and its costmap; false when no such cell is on the map.
   bool without_moving_marks(OccupancyGrid& cleared, Costmap& what_if) {
-    const std::vector<std::size_t> marks = eraser.moving_mark_cells(mapper->grid());
+    const std::vector<std::size_t> marks = eraser.possibly_moving_cells(mapper->grid(), sim.time());
     if (marks.empty()) return false;
     refresh_costmap();
     cleared = mapper->grid();
@@ -462,12 +462,18 @@ struct ExplorationTrial::Impl {
     return false;
   }
 
-  // Whether a goal given up for `reason` is blocked by what moves: no path on the costmap, but one
-  // once the cells only moving obstacles marked are cleared; or no progress while such marks are on
-  // the map.
+  // Whether a goal given up for `reason` is blocked by what may move: no path on the costmap, but
+  // one once those cells are cleared; or no progress with such a cell within 1.5 m of the robot.
   bool blocked_by_something_moving(FrontierFate reason, const Vec2& point) {
     if (reason != FrontierFate::GivenUpNoPath && reason != FrontierFate::GivenUpStalled) return false;
-    if (reason == FrontierFate::GivenUpStalled) return eraser.moving_marks(mapper->grid()) > 0;
+    if (reason == FrontierFate::GivenUpStalled) {  // stalled beside something that may move
+      constexpr double kNearM = 1.5;
+      const Vec2 robot = sim.estimated_pose().position();
+      const OccupancyGrid& map = mapper->grid();
+      for (const std::size_t i : eraser.possibly_moving_cells(map, sim.time()))
+        if ((map.geometry.center(map.geometry.cell(i)) - robot).norm() < kNearM) return true;
+      return false;
+    }
     OccupancyGrid cleared;
     Costmap what_if;
     if (!without_moving_marks(cleared, what_if)) return false;

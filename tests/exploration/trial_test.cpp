@@ -131,6 +131,7 @@ TEST(ExplorationTrial, ScenarioOneCompletes) {
 TEST(MovingObstacles, MarksOfWhatMovedAreTakenBackAndTheRunCompletes) {
   const LoadedMap map = load_map(data_dir() + "/maps/scenario2.yaml");
   ExplorationConfig config = fast_config();
+  config.loop.time_limit_s = 3600.0;  // the loop may wait for obstacles; this is no timing test
   config.selector = "nf";
   config.sim.obstacles.count = 6;
   const std::uint64_t seed = 4;

@@ -36,6 +36,9 @@ namespace fhdrl {
 struct MovedObstacleEraserConfig {
   bool enabled = true;          ///< off: the map keeps every mark until a beam clears it
   double forget_after_s = 1.0;  ///< seconds a moving track's mark must go without a hit before it is taken back
+  /// Seconds within which a cell that turned occupied counts as possibly something moving (not
+  /// yet known to be a wall) for the loop's "blocked by something moving?" test, once motion was seen.
+  double recent_s = 30.0;
   MovingObstacleTrackerConfig tracker;
 
   /// Throws ParameterError naming the field and the bad value.
@@ -65,6 +68,10 @@ class MovedObstacleEraser {
   int moving_marks(const OccupancyGrid& map) const;
   /// The same cells as a list (row-major indices), for clearing them in a what-if map.
   std::vector<std::size_t> moving_mark_cells(const OccupancyGrid& map) const;
+  /// moving_mark_cells() and, once something was seen moving, every occupied cell of `map` that
+  /// turned occupied within recent_s of `time`: what may be in the way only for a while (two
+  /// obstacles side by side merge into a segment too wide for a blob and are never tracked).
+  std::vector<std::size_t> possibly_moving_cells(const OccupancyGrid& map, double time) const;
   /// Whether a track of the tracker was seen moving. Until then the eraser changes nothing: in a
   /// world where nothing moves, the map is the mapper's alone.
   bool saw_motion() const { return saw_motion_; }
@@ -107,6 +114,7 @@ class MovedObstacleEraser {
   std::vector<TrackState> tracks_;     // per track id
   double last_scan_time_ = 0.0;
   std::vector<std::int64_t> hit_cell_; // per beam, scratch
+  std::vector<float> marked_at_;       // per cell: last time a hit fell on it while it was not occupied
   long long taken_back_ = 0;
   bool saw_motion_ = false;
 };
