@@ -40,6 +40,8 @@ void LoopConfig::validate() const {
   require(std::isfinite(moving_obstacle_wait_s) && moving_obstacle_wait_s >= 0.0 && moving_obstacle_wait_s <= 3600.0,
           "loop.moving_obstacle_wait_s", "in [0, 3600] seconds", moving_obstacle_wait_s);
   positive(time_limit_s, "loop.time_limit_s");
+  require(std::isfinite(time_limit_per_m2_s) && time_limit_per_m2_s >= 0.0 && time_limit_per_m2_s <= 3600.0,
+          "loop.time_limit_per_m2_s", "in [0, 3600] seconds per m²", time_limit_per_m2_s);
   require(completion_min_rate >= 0.0 && completion_min_rate <= 100.0, "loop.completion_min_rate",
           "in [0, 100] percent", completion_min_rate);
   positive(timeline_period_s, "loop.timeline_period_s");
@@ -298,6 +300,7 @@ void add_loop_fields(FieldTable& t, LoopConfig& l) {
   t.add("loop", "max_strikes", l.max_strikes);
   t.add("loop", "termination_confirm_s", l.termination_confirm_s);
   t.add("loop", "time_limit_s", l.time_limit_s);
+  t.add("loop", "time_limit_per_m2_s", l.time_limit_per_m2_s);
   t.add("loop", "completion_min_rate", l.completion_min_rate);
   t.add("loop", "return_to_start", l.return_to_start);
   t.add("loop", "moving_obstacle_delay_s", l.moving_obstacle_delay_s);

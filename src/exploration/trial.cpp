@@ -123,6 +123,7 @@ struct ExplorationTrial::Impl {
     steps_per_tick = static_cast<int>(std::lround(config.sim.physics_hz / config.loop.control_hz));
     dt = 1.0 / config.loop.control_hz;
     result.explorable_area_m2 = area.area_m2();
+    result.time_limit_s = std::max(config.loop.time_limit_s, config.loop.time_limit_per_m2_s * result.explorable_area_m2);
     result.trajectory.push_back(start.position());
     if (sim.scan_ready()) integrate_scan();
   }
@@ -379,7 +380,7 @@ struct ExplorationTrial::Impl {
            << " had been given up on (stalled, no path or unobservable), " << no_path << " had no path";
         break;
       case EndReason::TimeLimit:
-        os << "The time limit of " << config.loop.time_limit_s << " s ran out with " << candidates_left
+        os << "The time limit of " << result.time_limit_s << " s ran out with " << candidates_left
            << " frontier(s) left";
         break;
       case EndReason::Running: break;
@@ -743,7 +744,7 @@ struct ExplorationTrial::Impl {
     }
     control(t);
     if (done) return false;
-    if (t + 1e-9 >= config.loop.time_limit_s) {
+    if (t + 1e-9 >= result.time_limit_s) {
       if (returning) end_return(false);
       else end_exploration(EndReason::TimeLimit);
       return false;

@@ -68,6 +68,7 @@ nlohmann::ordered_json deterministic_fields(const TrialResult& r, const TrialInf
   j["replans"] = r.replans;
   j["selections"] = r.selections;
   j["explorable_area_m2"] = r.explorable_area_m2;
+  j["time_limit_s"] = r.time_limit_s;
   nlohmann::ordered_json events = nlohmann::ordered_json::array();
   for (const CollisionEvent& e : r.collision_events)
     events.push_back({{"t_s", e.t_s}, {"x", e.pose.x}, {"y", e.pose.y}, {"yaw", e.pose.yaw},

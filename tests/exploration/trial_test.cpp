@@ -153,6 +153,27 @@ TEST(MovingObstacles, MarksOfWhatMovedAreTakenBackAndTheRunCompletes) {
   for (const CollisionEvent& e : r.collision_events) EXPECT_TRUE(e.dynamic) << "no static contact at t = " << e.t_s;
 }
 
+TEST(ExplorationTrial, TimeLimitGrowsWithTheExplorableArea) {
+  const OccupancyGrid world = two_rooms();
+  ExplorationConfig config = fast_config();
+  config.selector = "nf";
+  config.loop.time_limit_s = 2.0;
+  config.loop.time_limit_per_m2_s = 0.0;  // exactly 2 s, as --time-limit sets it
+  {
+    ExplorationTrial trial(world, config, {1.0, 2.0, 0.0}, 1);
+    const TrialResult& r = trial.run();
+    EXPECT_EQ(r.end_reason, EndReason::TimeLimit);
+    EXPECT_DOUBLE_EQ(r.time_limit_s, 2.0);
+    EXPECT_NEAR(r.time_s, 2.0, 0.06);
+  }
+  config.loop.time_limit_per_m2_s = 100.0;
+  ExplorationTrial trial(world, config, {1.0, 2.0, 0.0}, 1);
+  const TrialResult& r = trial.run();
+  EXPECT_DOUBLE_EQ(r.time_limit_s, 100.0 * r.explorable_area_m2) << "max(2 s, 100 s per m²)";
+  EXPECT_GT(r.time_limit_s, 1000.0) << "two rooms of ~20 m²";
+  EXPECT_TRUE(r.completed) << to_string(r.end_reason);
+}
+
 TEST(FailureModes, UnreachableFrontierBehindNarrowGapEndsTheRun) {
   // The lidar sees through a 0.3 m gap into a second room the robot cannot enter: the frontier
   // there is unreachable, the run still ends (completed) and never collides trying.

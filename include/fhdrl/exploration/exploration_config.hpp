@@ -40,7 +40,11 @@ struct LoopConfig {
   /// Times a goal may be given up on; all but the last are lifted once no other frontier is left.
   int max_strikes = 2;
   double termination_confirm_s = 3.0; ///< "no reachable frontier" must hold this long before the run ends
-  double time_limit_s = 10800.0;     ///< simulated seconds; the run ends uncompleted after this
+  double time_limit_s = 10800.0;     ///< simulated seconds; the run ends uncompleted after this (see below)
+  /// The limit grows with the map: the run's limit is max(time_limit_s, this × the explorable area
+  /// in m²), so a large map is not cut off at 3 h (willow_full, 1357 m²: 7.5 h). 0: time_limit_s
+  /// exactly (what --time-limit sets).
+  double time_limit_per_m2_s = 20.0;
   /// The ground-truth check on "completed", percent: a run that found no reachable frontier left is
   /// completed only if at least this much of the explorable area is known free. Below it the robot's
   /// map closed off space it never saw (a door too narrow for its costmap, marks of moving obstacles).

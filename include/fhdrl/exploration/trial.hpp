@@ -139,6 +139,7 @@ struct TrialResult {
   int replans = 0;               ///< global plans computed
   int selections = 0;            ///< frontier detections + selections run
   double explorable_area_m2 = 0.0;
+  double time_limit_s = 0.0;     ///< the limit this run had (loop.time_limit_s, grown with the area)
   std::vector<TimelineSample> timeline;  ///< 1 Hz
   Path trajectory;                       ///< ground-truth positions, map frame
   std::vector<Vec2> goal_points;         ///< every goal issued, map frame
