@@ -222,7 +222,7 @@ loop:
   completion_min_rate: 95.0    # % of the explorable area known free for "completed" (ground-truth check)
   return_to_start: false       # drive back to the start pose after exploring (--return-home)
   moving_obstacle_delay_s: 10.0  # s before a goal blocked by something moving is a candidate again (delayed, not struck)
-  moving_obstacle_patience_s: 300.0  # s after its first delay that a goal may still be delayed
+  moving_obstacle_patience_s: 300.0  # s a run of delays of one goal may last; later give-ups are struck
   moving_obstacle_wait_s: 30.0 # s the run waits before ending while only marks of something moving block a frontier
   timeline_period_s: 1.0       # s between timeline rows
   trajectory_spacing_m: 0.05   # m between trajectory points

@@ -109,9 +109,11 @@ std::vector<std::pair<Cell, CellState>> MovedObstacleEraser::take_back(double ti
 std::vector<std::pair<Cell, CellState>> MovedObstacleEraser::take_back_unchecked(const OccupancyGrid& map) {
   std::vector<std::pair<Cell, CellState>> out;
   if (!config_.enabled || !saw_motion_) return out;
-  // Small isolated pieces: 8-connected occupied components no wider than a blob the tracker takes.
+  // Small isolated pieces: 8-connected occupied components no wider than two blobs side by side
+  // (two obstacles that met make one segment, too wide for the tracker).
   const int w = geometry_.width, h = geometry_.height;
-  const int max_extent = std::max(1, static_cast<int>(std::ceil(config_.tracker.max_blob_width / geometry_.resolution)));
+  const int max_extent =
+      std::max(1, static_cast<int>(std::ceil(2.0 * config_.tracker.max_blob_width / geometry_.resolution)));
   std::vector<std::uint8_t> seen(map.data.size(), 0);
   std::vector<Cell> component;
   for (std::size_t start = 0; start < map.data.size(); ++start) {

@@ -94,8 +94,9 @@ struct ExplorationTrial::Impl {
     int strikes = 1;
     bool active = true;
     FrontierFate reason = FrontierFate::GivenUpStalled;  // of the last give-up
-    double first_delay = -kInf;    // s, when it was first delayed
-    double delayed_until = -kInf;  // s; active until then when the last give-up was a delay
+    double first_delay = -kInf;    // s, the first delay of the current run of delays
+    double delayed_until = -kInf;
+    double last_delay_end = -kInf; // s, when the last delay ran out  // s; active until then when the last give-up was a delay
   };
   std::vector<BlacklistEntry> blacklist;
   std::vector<std::pair<Vec2, double>> preempted;  // goal points left for a better one, and when
@@ -182,6 +183,7 @@ struct ExplorationTrial::Impl {
       if (!b.active || b.delayed_until == -kInf) continue;
       if (t >= b.delayed_until) {
         b.active = false;
+        b.last_delay_end = b.delayed_until;
         b.delayed_until = -kInf;
       } else {
         pending = true;
@@ -496,6 +498,9 @@ struct ExplorationTrial::Impl {
       entry = blacklist.end() - 1;
     }
     // Something moving may be what blocks the way: wait for it instead of striking.
+    // A run of delays: each give-up within two delay periods of the last delay's end continues it.
+    const bool new_run = t - std::max(entry->delayed_until, entry->last_delay_end) > 2.0 * config.loop.moving_obstacle_delay_s;
+    if (new_run) entry->first_delay = -kInf;
     const bool patient = entry->first_delay == -kInf || t - entry->first_delay < config.loop.moving_obstacle_patience_s;
     const bool delay = patient && blocked_by_something_moving(reason, goal->point);
     result.give_ups.push_back({t, goal->point, sim.pose().position(), reason, delay});

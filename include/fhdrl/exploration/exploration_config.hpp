@@ -55,8 +55,9 @@ struct LoopConfig {
   /// Moving obstacles: a goal given up while something moving blocks it is delayed, not struck.
   /// Blocked means: no path, but one once the marks of what moves (MovedObstacleEraser) are
   /// cleared; or no progress while such marks are on the map. A delayed goal is a candidate again
-  /// after moving_obstacle_delay_s, and the loop waits for it rather than end; a goal is delayed
-  /// for at most moving_obstacle_patience_s after its first delay, then struck as any other.
+  /// after moving_obstacle_delay_s, and the loop waits for it rather than end. A run of delays (each
+  /// give-up within two delay periods of the last delay's end) lasts at most
+  /// moving_obstacle_patience_s; a give-up after that is struck as any other.
   double moving_obstacle_delay_s = 10.0;
   double moving_obstacle_patience_s = 300.0;
   /// When no selectable frontier is left but one would be reachable without the marks of what

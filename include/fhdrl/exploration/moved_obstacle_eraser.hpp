@@ -58,7 +58,7 @@ class MovedObstacleEraser {
   /// tracks known to move, not hit for forget_after_s, still occupied on `map`. Each is returned once.
   std::vector<std::pair<Cell, CellState>> take_back(double time, const OccupancyGrid& map);
   /// The last check before a run calls its map complete: every small isolated piece of occupied
-  /// map (an 8-connected component no wider than tracker.max_blob_width: a fragment a passing
+  /// map (an 8-connected component no wider than 2 × tracker.max_blob_width: a fragment a passing
   /// obstacle left, lidar noise, a table leg) whose cells were not checked before, to be set back
   /// (to the state before a blob's mark, else unknown) so that the robot looks again where that opens
   /// a frontier. A cell is checked once: when it is marked again, the mark stays.
