@@ -1,3 +1,4 @@
+#include <fhdrl/control/collision_checker.hpp>
 #include <fhdrl/control/dynamic_shield.hpp>
 #include <fhdrl/control/recovery.hpp>
 #include <fhdrl/control/regulated_pure_pursuit.hpp>
@@ -57,6 +58,7 @@ struct ExplorationTrial::Impl {
   ExplorableArea area;
   MovedObstacleEraser eraser;
   DynamicShield shield;
+  CollisionChecker static_check;  // the classical controller's (box-aware), for the shield's commands
   int steps_per_tick = 1;
   double dt = 0.05;
 
@@ -120,6 +122,7 @@ struct ExplorationTrial::Impl {
         eraser(truth.geometry, config.mapping, config.moved_obstacles),
         shield(config.shield, CommandLimits{config.controller.max_linear_vel, config.controller.max_linear_vel,
                                             config.controller.max_angular_vel}),
+        static_check(config.controller.collision),
         home(start) {
     steps_per_tick = static_cast<int>(std::lround(config.sim.physics_hz / config.loop.control_hz));
     dt = 1.0 / config.loop.control_hz;
@@ -657,8 +660,18 @@ struct ExplorationTrial::Impl {
     choose_command(t);
     if (done) return;
     if (mode == Mode::Following && controller->shields_itself()) return;
-    command = shield.filter(command, sim.estimated_pose());
-    result.shield_interventions += shield.intervened();
+    const Pose2 pose = sim.estimated_pose();
+    const Twist dodge = shield.filter(command, pose);
+    if (!shield.intervened()) return;
+    // The shield sees walls only as lidar points around a disc: its command must also pass the
+    // costmap check every other command passes (1 s ahead, at most 0.3 m), or the robot stops.
+    constexpr double kCheckS = 1.0, kCheckM = 0.3;
+    if (!static_check.trajectory_collides(costmap, pose, dodge, kCheckS, kCheckM)) {
+      command = dodge;
+      ++result.shield_interventions;
+    } else if (static_check.trajectory_collides(costmap, pose, command, kCheckS, kCheckM)) {
+      command = {};
+    }
   }
 
   void choose_command(double t) {
