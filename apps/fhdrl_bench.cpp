@@ -64,7 +64,7 @@ void add_options(CLI::App& app, BenchArgs& a) {
   app.add_option("--jobs", a.jobs, "worker threads [default: hardware concurrency]");
   app.add_option("--shard", a.shard, "run only slice I of N (1-based, I/N) of the sorted trial list");
   app.add_option("--config", a.config_path, "YAML overriding the exploration defaults");
-  app.add_option("--time-limit", a.time_limit, "simulated seconds per trial before giving up, exactly [default: max(10800, loop.time_limit_per_m2_s (20) x the explorable m²)]");
+  app.add_option("--time-limit", a.time_limit, "simulated seconds per trial before giving up, [default: max(10800, loop.time_limit_per_m2_s (20) x the explorable m²)]");
   app.add_option("--weights", a.weights, "TD3 actor (safetensors) for fh-td3 [default: the shipped one]");
   app.add_option("--sweep", a.sweeps, "NAME=V1:V2:...[,NAME=...] over alpha, beta, gamma (replaces --methods)");
   app.add_option("--merge", a.merge, "comma-separated run directories to merge into --out");
@@ -122,7 +122,6 @@ int run_trials(BenchArgs a) {
   if (!a.config_path.empty()) config = fhdrl::load_exploration_config(a.config_path);
   if (a.time_limit) {
     config.loop.time_limit_s = *a.time_limit;
-    config.loop.time_limit_per_m2_s = 0.0;
   }
   config.validate();
   const auto methods = chosen_methods(a, config.heuristic);

@@ -118,7 +118,7 @@ void add_options(CLI::App& app, Options& o) {
   fhdrl::app::add_seed_option(app, "--seed", o.seed, "seed of every random draw (start pose, obstacles, noise)");
   app.add_option("--start", o.start_text, "start pose X,Y,YAW (metres, radians, map frame) [default: drawn from the seed]");
   app.add_option("--config", o.config_path, "YAML overriding defaults (see configs/default.yaml)");
-  app.add_option("--time-limit", o.time_limit, "simulated seconds before giving up, exactly [default: max(10800, loop.time_limit_per_m2_s (20) x the explorable m²)]");
+  app.add_option("--time-limit", o.time_limit, "simulated seconds before giving up, [default: max(10800, loop.time_limit_per_m2_s (20) x the explorable m²)]");
   app.add_option("--dynamic-obstacles", o.dynamic_obstacles, "number of moving obstacles [default 0]");
   app.add_flag("--return-home", o.return_home,
                "after exploring, drive back to the start pose (loop.return_to_start); its time and distance "
@@ -141,7 +141,6 @@ fhdrl::ExplorationConfig config_of(const Options& o) {
   if (o.selector) config.selector = *o.selector;
   if (o.time_limit) {
     config.loop.time_limit_s = *o.time_limit;
-    config.loop.time_limit_per_m2_s = 0.0;
   }
   if (o.dynamic_obstacles) config.sim.obstacles.count = *o.dynamic_obstacles;
   if (o.mapper) config.mapper = *o.mapper;

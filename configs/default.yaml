@@ -217,8 +217,8 @@ loop:
   max_recoveries: 2
   max_strikes: 2               # give-ups per goal; earlier ones are retried before the run ends
   termination_confirm_s: 3.0
-  time_limit_s: 10800.0
-  time_limit_per_m2_s: 20.0    # the limit is max(time_limit_s, this x explorable m²); 0: time_limit_s exactly (--time-limit)
+  time_limit_s: 0.0            # s; 0: from the map, max(10800, time_limit_per_m2_s x explorable m²)
+  time_limit_per_m2_s: 20.0    # s per explorable m² of that default
   completion_min_rate: 95.0    # % of the explorable area known free for "completed" (ground-truth check)
   return_to_start: false       # drive back to the start pose after exploring (--return-home)
   moving_obstacle_delay_s: 10.0  # s before a goal blocked by something moving is a candidate again (delayed, not struck)

@@ -57,10 +57,7 @@ void bind_config(nb::module_& m) {
       .def("get", &field_value, nb::arg("key"), "One field's value as YAML text, None for an unknown key.")
       .def_rw("selector", &ExplorationConfig::selector)
       .def_prop_rw("time_limit_s", [](const ExplorationConfig& c) { return c.loop.time_limit_s; },
-                   [](ExplorationConfig& c, double v) {
-                     c.loop.time_limit_s = v;  // exactly, as --time-limit
-                     c.loop.time_limit_per_m2_s = 0.0;
-                   })
+                   [](ExplorationConfig& c, double v) { c.loop.time_limit_s = v; })
       .def("validate", &ExplorationConfig::validate);
 }
 

@@ -39,7 +39,8 @@ void LoopConfig::validate() const {
           "loop.moving_obstacle_patience_s", "in [0, 86400] seconds", moving_obstacle_patience_s);
   require(std::isfinite(moving_obstacle_wait_s) && moving_obstacle_wait_s >= 0.0 && moving_obstacle_wait_s <= 3600.0,
           "loop.moving_obstacle_wait_s", "in [0, 3600] seconds", moving_obstacle_wait_s);
-  positive(time_limit_s, "loop.time_limit_s");
+  require(std::isfinite(time_limit_s) && time_limit_s >= 0.0, "loop.time_limit_s", ">= 0 seconds (0: from the map's area)",
+          time_limit_s);
   require(std::isfinite(time_limit_per_m2_s) && time_limit_per_m2_s >= 0.0 && time_limit_per_m2_s <= 3600.0,
           "loop.time_limit_per_m2_s", "in [0, 3600] seconds per m²", time_limit_per_m2_s);
   require(completion_min_rate >= 0.0 && completion_min_rate <= 100.0, "loop.completion_min_rate",

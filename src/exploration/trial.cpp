@@ -127,7 +127,9 @@ struct ExplorationTrial::Impl {
     steps_per_tick = static_cast<int>(std::lround(config.sim.physics_hz / config.loop.control_hz));
     dt = 1.0 / config.loop.control_hz;
     result.explorable_area_m2 = area.area_m2();
-    result.time_limit_s = std::max(config.loop.time_limit_s, config.loop.time_limit_per_m2_s * result.explorable_area_m2);
+    result.time_limit_s = config.loop.time_limit_s > 0.0
+                              ? config.loop.time_limit_s
+                              : std::max(kDefaultTimeLimitS, config.loop.time_limit_per_m2_s * result.explorable_area_m2);
     result.trajectory.push_back(start.position());
     if (sim.scan_ready()) integrate_scan();
   }

@@ -157,8 +157,7 @@ TEST(ExplorationTrial, TimeLimitGrowsWithTheExplorableArea) {
   const OccupancyGrid world = two_rooms();
   ExplorationConfig config = fast_config();
   config.selector = "nf";
-  config.loop.time_limit_s = 2.0;
-  config.loop.time_limit_per_m2_s = 0.0;  // exactly 2 s, as --time-limit sets it
+  config.loop.time_limit_s = 2.0;  // a limit set is the limit exactly, as --time-limit
   {
     ExplorationTrial trial(world, config, {1.0, 2.0, 0.0}, 1);
     const TrialResult& r = trial.run();
@@ -166,12 +165,17 @@ TEST(ExplorationTrial, TimeLimitGrowsWithTheExplorableArea) {
     EXPECT_DOUBLE_EQ(r.time_limit_s, 2.0);
     EXPECT_NEAR(r.time_s, 2.0, 0.06);
   }
-  config.loop.time_limit_per_m2_s = 100.0;
-  ExplorationTrial trial(world, config, {1.0, 2.0, 0.0}, 1);
-  const TrialResult& r = trial.run();
-  EXPECT_DOUBLE_EQ(r.time_limit_s, 100.0 * r.explorable_area_m2) << "max(2 s, 100 s per m²)";
-  EXPECT_GT(r.time_limit_s, 1000.0) << "two rooms of ~20 m²";
-  EXPECT_TRUE(r.completed) << to_string(r.end_reason);
+  config.loop.time_limit_s = 0.0;  // from the map
+  for (const double per_m2 : {20.0, 1000.0}) {
+    config.loop.time_limit_per_m2_s = per_m2;
+    ExplorationTrial trial(world, config, {1.0, 2.0, 0.0}, 1);
+    const TrialResult& r = trial.run();
+    EXPECT_DOUBLE_EQ(r.time_limit_s, std::max(kDefaultTimeLimitS, per_m2 * r.explorable_area_m2)) << per_m2;
+    EXPECT_TRUE(r.completed) << to_string(r.end_reason);
+    if (per_m2 == 1000.0) {
+      EXPECT_GT(r.time_limit_s, kDefaultTimeLimitS) << "two rooms of ~20 m² at 1000 s per m²";
+    }
+  }
 }
 
 TEST(FailureModes, UnreachableFrontierBehindNarrowGapEndsTheRun) {

@@ -17,6 +17,9 @@
 
 namespace fhdrl {
 
+/// The least time limit a run gets by default (LoopConfig::time_limit_s = 0), simulated seconds.
+inline constexpr double kDefaultTimeLimitS = 10800.0;
+
 /// When and how the loop re-selects goals, gives up on them and ends.
 struct LoopConfig {
   double control_hz = 20.0;          ///< controller rate, Hz (physics_hz must be a multiple)
@@ -40,11 +43,11 @@ struct LoopConfig {
   /// Times a goal may be given up on; all but the last are lifted once no other frontier is left.
   int max_strikes = 2;
   double termination_confirm_s = 3.0; ///< "no reachable frontier" must hold this long before the run ends
-  double time_limit_s = 10800.0;     ///< simulated seconds; the run ends uncompleted after this (see below)
-  /// The limit grows with the map: the run's limit is max(time_limit_s, this × the explorable area
-  /// in m²), so a large map is not cut off at 3 h (willow_full, 1357 m²: 7.5 h). 0: time_limit_s
-  /// exactly (what --time-limit sets).
-  double time_limit_per_m2_s = 20.0;
+  /// Simulated seconds; the run ends uncompleted after this. 0 (the default): from the map,
+  /// max(kDefaultTimeLimitS, time_limit_per_m2_s × the explorable area in m²), so a large map is
+  /// not cut off at 3 h (willow_full, 1357 m²: 7.5 h). A positive value is the limit exactly.
+  double time_limit_s = 0.0;
+  double time_limit_per_m2_s = 20.0;  ///< seconds per explorable m² of the default limit
   /// The ground-truth check on "completed", percent: a run that found no reachable frontier left is
   /// completed only if at least this much of the explorable area is known free. Below it the robot's
   /// map closed off space it never saw (a door too narrow for its costmap, marks of moving obstacles).
