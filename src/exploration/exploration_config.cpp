@@ -159,6 +159,7 @@ void add_map_fields(FieldTable& t, ExplorationConfig& c) {
   t.add("frontier", "goal_search_radius_m", c.frontier.goal_search_radius_m);
   t.add("frontier", "start_search_radius_m", c.frontier.start_search_radius_m);
   t.add("frontier", "max_wall_contact_fraction", c.frontier.max_wall_contact_fraction);
+  t.add("frontier", "min_passage_m", c.frontier.min_passage_m);
   t.add("planner", "cost_weight", c.planner.cost_weight);
   t.add("planner", "allow_unknown", c.planner.allow_unknown);
   t.add("planner", "unknown_cost", c.planner.unknown_cost);

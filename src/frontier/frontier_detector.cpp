@@ -20,6 +20,8 @@ void FrontierConfig::validate() const {
           "FrontierConfig.start_search_radius_m", "finite and >= 0", start_search_radius_m);
   require(max_wall_contact_fraction >= 0.0 && max_wall_contact_fraction <= 1.0,
           "FrontierConfig.max_wall_contact_fraction", "in [0, 1]", max_wall_contact_fraction);
+  require(std::isfinite(min_passage_m) && min_passage_m >= 0.0, "FrontierConfig.min_passage_m", "finite and >= 0",
+          min_passage_m);
 }
 
 namespace {
@@ -41,6 +43,34 @@ double wall_contact_fraction(const OccupancyGrid& grid, const std::vector<Cell>&
     touching += touch;
   }
   return cells.empty() ? 0.0 : static_cast<double>(touching) / static_cast<double>(cells.size());
+}
+
+bool touches_occupied(const OccupancyGrid& grid, Cell c) {
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) {
+      const Cell n{c.x + dx, c.y + dy};
+      if (grid.geometry.contains(n) && grid.is_occupied(n)) return true;
+    }
+  return false;
+}
+
+// Whether a short cluster is the frontier across a passage: nearly straight, a wall at each end.
+bool spans_passage(const OccupancyGrid& grid, const std::vector<Cell>& cells) {
+  const auto far_from = [&](Cell a) {
+    Cell best = a;
+    long best_d = -1;
+    for (const Cell& c : cells) {
+      const long d = static_cast<long>(c.x - a.x) * (c.x - a.x) + static_cast<long>(c.y - a.y) * (c.y - a.y);
+      if (d > best_d) {
+        best_d = d;
+        best = c;
+      }
+    }
+    return best;
+  };
+  const Cell a = far_from(cells.front()), b = far_from(a);
+  const double ends = std::hypot(static_cast<double>(a.x - b.x), static_cast<double>(a.y - b.y)) + 1.0;
+  return ends >= 0.8 * static_cast<double>(cells.size()) && touches_occupied(grid, a) && touches_occupied(grid, b);
 }
 
 // Whether the straight line between two cells crosses no lethal or unknown cell (Bresenham). A goal
@@ -103,7 +133,9 @@ const std::vector<Frontier>& FrontierDetector::cluster(const OccupancyGrid& grid
     }
     ++i;
     const double length = static_cast<double>(queue_.size()) * g.resolution;
-    if (length < config_.min_size_m) continue;
+    if (length < config_.min_size_m &&
+        !(config_.min_passage_m > 0.0 && length >= config_.min_passage_m && spans_passage(grid, queue_)))
+      continue;
     if (config_.max_wall_contact_fraction < 1.0 && wall_contact_fraction(grid, queue_) > config_.max_wall_contact_fraction)
       continue;
     Frontier f;

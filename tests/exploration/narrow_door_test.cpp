@@ -73,6 +73,8 @@ TEST(NarrowPassages, ASixtyCentimetreDoorIsPassableWithTheTd3Controller) {
 // the 0.50 and 0.55 m doors (goals_exhausted at 86 %; the cause is not yet investigated), and
 // a 0.60 m corridor is never entered by either controller because the frontier across it is
 // shorter than frontier.min_size_m (0.75 m), so no goal is ever placed there (no_frontiers at 67 %).
+// With frontier.min_passage_m = 0.45 (off by default) the TD3 controller gets through the bend and
+// the classical one stalls in it (goals_exhausted at 75 %).
 TEST(NarrowPassages, DISABLED_NarrowerDoorsArePassableWithTheTd3Controller) {
   for (const double door : {0.50, 0.55}) expect_explored(door_world(door), "td3", "door " + std::to_string(door));
 }

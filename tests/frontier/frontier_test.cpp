@@ -220,6 +220,32 @@ TEST(FrontierDetector, MinSizeFiltersOnLength) {
   EXPECT_EQ(det.cluster(grid).size(), 0u);
 }
 
+TEST(FrontierDetector, APassageFrontierShorterThanMinSizeIsKeptWhenAsked) {
+  // A corridor 6 cells wide (0.30 m at 0.05 m) runs up into the unknown: its frontier is the row of
+  // 6 free cells below the '?' row, with a wall at each end. The open frontier on the right (6
+  // cells, no wall at its right end) is not a passage.
+  const OccupancyGrid grid = grid_from_ascii(R"(
+    #??????#??????
+    #......#......
+    #......#......
+    ##############
+  )");
+  FrontierConfig config{0.5, 1.5, 0.5, 1.0};  // min size 0.5 m: both 0.30 m frontiers dropped
+  FrontierDetector det(config);
+  EXPECT_EQ(det.cluster(grid).size(), 0u);
+  config.min_passage_m = 0.25;
+  det.set_config(config);
+  const auto& kept = det.cluster(grid);
+  ASSERT_EQ(kept.size(), 1u) << "only the frontier with a wall at both ends";
+  EXPECT_EQ(kept[0].cells.size(), 6u);
+  EXPECT_NEAR(kept[0].centroid.x(), 0.05 * 4.0, 1e-9) << "cells x = 1..6, centres 0.075..0.325";
+  config.min_passage_m = 0.35;  // longer than the passage's 0.30 m
+  det.set_config(config);
+  EXPECT_EQ(det.cluster(grid).size(), 0u);
+  config.min_passage_m = -1.0;
+  EXPECT_THROW(det.set_config(config), ParameterError);
+}
+
 TEST(FrontierDetector, GoalIsNearestReachableCellAndUnreachableFrontiersStayListed) {
   // Left room holds the robot; the right room is sealed off by a wall, so its frontier has no goal.
   const OccupancyGrid grid = grid_from_ascii(R"(

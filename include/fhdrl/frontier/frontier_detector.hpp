@@ -18,6 +18,12 @@ struct FrontierConfig {
   /// are dropped: they are the unknown insides of walls seen through cells that grazing rays
   /// cleared, which no viewpoint can explore. 1 keeps every cluster (the paper's Algorithm 1 alone).
   double max_wall_contact_fraction = 0.5;
+  /// A cluster shorter than min_size_m is kept when it spans a passage: at least this long, nearly
+  /// straight (its two ends at least 80 % of its length apart) and with an occupied cell next to
+  /// each end. That is the frontier across a corridor narrower than min_size_m, the only way into
+  /// it. 0 (the default) turns the rule off: at 0.45 m it changes 135 of the paper benchmark's 180
+  /// trials, whose tables have not been re-run with it yet.
+  double min_passage_m = 0.0;
   /// Throws ParameterError naming the field and value when a field is negative or not finite.
   void validate() const;
 };
