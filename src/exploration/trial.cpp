@@ -403,8 +403,8 @@ struct ExplorationTrial::Impl {
   }
 
   // No selectable frontier is left, yet a delayed goal is due back (wait for it: patience bounds
-  // that), or marks of something moving are on the map and a corridor it stands in may open (wait
-  // up to loop.moving_obstacle_wait_s per stretch) instead of ending.
+  // that), or a frontier is reachable once the cells that may hold something moving are cleared
+  // (a corridor an obstacle stands in: wait up to loop.moving_obstacle_wait_s per stretch).
   bool waiting_for_moving_obstacles(double t, bool delays_pending) {
     const bool moving = !delays_pending && frontier_behind_something_moving();
     if (!delays_pending && !moving) {
