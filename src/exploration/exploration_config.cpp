@@ -240,15 +240,6 @@ void add_tracker_fields(FieldTable& t, const std::string& tk, MovingObstacleTrac
   t.add(tk, "min_radius", k.min_radius);
 }
 
-void add_shield_fields(FieldTable& t, const std::string& s, DynamicShieldConfig& d);
-
-void add_moved_obstacle_fields(FieldTable& t, MovedObstacleEraserConfig& m) {
-  t.add("moved_obstacles", "enabled", m.enabled);
-  t.add("moved_obstacles", "forget_after_s", m.forget_after_s);
-  t.add("moved_obstacles", "recent_s", m.recent_s);
-  add_tracker_fields(t, "moved_obstacles.tracker", m.tracker);
-}
-
 void add_shield_fields(FieldTable& t, const std::string& s, DynamicShieldConfig& d) {
   t.add(s, "enabled", d.enabled);
   t.add(s, "horizon_s", d.horizon_s);
@@ -261,6 +252,13 @@ void add_shield_fields(FieldTable& t, const std::string& s, DynamicShieldConfig&
   t.add(s, "reverse_steps", d.reverse_steps);
   t.add(s, "omega_steps", d.omega_steps);
   add_tracker_fields(t, s + ".tracker", d.tracker);
+}
+
+void add_moved_obstacle_fields(FieldTable& t, MovedObstacleEraserConfig& m) {
+  t.add("moved_obstacles", "enabled", m.enabled);
+  t.add("moved_obstacles", "forget_after_s", m.forget_after_s);
+  t.add("moved_obstacles", "recent_s", m.recent_s);
+  add_tracker_fields(t, "moved_obstacles.tracker", m.tracker);
 }
 
 // The observation is not here: it is read from the weights file the controller loads.

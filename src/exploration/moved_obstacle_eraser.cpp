@@ -91,12 +91,12 @@ std::vector<std::pair<Cell, CellState>> MovedObstacleEraser::take_back(double ti
     Mark& m = marks_[i];
     const bool occupied = map.data[i] == OccupancyGrid::kOccupied;
     if (m.track == kNone || !occupied) {  // a wall after all, or a beam cleared it: nothing to take back
-      m = Mark{kNone, 0.0, CellState::Unknown, false, m.checked};
+      m.drop();
       continue;
     }
     if (transient(m.track) && time - m.time >= config_.forget_after_s) {
       out.emplace_back(geometry_.cell(i), m.before);
-      m = Mark{kNone, 0.0, CellState::Unknown, false, m.checked};
+      m.drop();
       continue;
     }
     listed_[kept++] = i;

@@ -148,11 +148,14 @@ struct ExplorationTrial::Impl {
   }
 
   // Marks of moving obstacles that have left are set back to what the cells were before.
-  void take_back_moved_obstacles(double t) {
-    const std::vector<std::pair<Cell, CellState>> cells = eraser.take_back(t, mapper->grid());
-    if (cells.empty()) return;
-    result.moving_marks_taken_back += static_cast<long long>(cells.size());
+  void take_back_moved_obstacles(double t) { set_back(eraser.take_back(t, mapper->grid())); }
+
+  // Sets cells the eraser handed back to their earlier state; false when there were none.
+  bool set_back(const std::vector<std::pair<Cell, CellState>>& cells) {
+    if (cells.empty()) return false;
     note_map_change(mapper->reset_cells(cells));
+    result.moving_marks_taken_back = eraser.taken_back();
+    return true;
   }
 
   void refresh_costmap() {
@@ -424,10 +427,7 @@ struct ExplorationTrial::Impl {
   // Before the map is called complete: the marks of small objects it could not confirm go back
   // to what they were, once per cell; if that opens a frontier, exploration goes on.
   bool look_again_at_unchecked_marks() {
-    const std::vector<std::pair<Cell, CellState>> cells = eraser.take_back_unchecked(mapper->grid());
-    if (cells.empty()) return false;
-    result.moving_marks_taken_back += static_cast<long long>(cells.size());
-    note_map_change(mapper->reset_cells(cells));
+    if (!set_back(eraser.take_back_unchecked(mapper->grid()))) return false;
     no_frontier_since = -1.0;
     force_select = true;
     return true;

@@ -88,6 +88,8 @@ class MovedObstacleEraser {
     CellState before = CellState::Unknown;
     bool listed = false;      // in listed_
     bool checked = false;     // set back once by take_back_unchecked()
+    // No mark any more; whether the cell was checked is kept.
+    void drop() { *this = Mark{kNone, 0.0, CellState::Unknown, false, checked}; }
   };
   struct TrackState {
     bool moving = false;   // seen moving at some time (and moved its own width from where it was first seen)
