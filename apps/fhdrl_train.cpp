@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
                  "metres of Gaussian noise on every lidar return (overrides lidar.noise_stddev)")
       ->check(CLI::Range(0.0, 1.0));
   app.add_option("--lidar-dropout", overrides.lidar_dropout,
-                 "probability that a lidar beam reads no return (overrides lidar.dropout)")
+                 "probability that a lidar beam gives no reading, NaN (overrides lidar.dropout)")
       ->check(CLI::Range(0.0, 1.0));
 
   return fhdrl::app::run(app, argc, argv, [&] {

@@ -25,7 +25,7 @@ lidar:                         # LDS-01
   range_max: 3.5               # m
   rate_hz: 5.0
   noise_stddev: 0.0            # m, Gaussian on every hit
-  dropout: 0.0                 # probability a beam reads no return
+  dropout: 0.0                 # probability a beam gives no reading (NaN; the mapper skips it)
   mount_x: 0.0                 # m ahead of the robot centre
   use_broadphase: false        # true: every beam through b2World::RayCast (same ranges, slower)
 odometry:                      # drift of the simulated odometry (a random walk); with localization
@@ -51,6 +51,7 @@ mapping:
   clamp_max: 0.971
   occupancy_threshold: 0.5
   hit_extension: 0.0001        # m a hit endpoint is pushed along its beam (off the cell boundary)
+  range_noise_stddev: 0.0      # m, from lidar.noise_stddev: a hit is marked 2σ beyond its range, free space ends at it
 inflation:                     # Nav2 inflation layer
   inscribed_radius: 0.21       # m, from robot.footprint_radius
   inflation_radius: 0.55       # m

@@ -105,7 +105,7 @@ void bind_grids(nb::module_& m) {
       .def_prop_ro("height", [](const Costmap& c) { return c.geometry.height; })
       .def_prop_ro("data", [](Costmap& c) { return grid_view(c.data, c.geometry); }, nb::rv_policy::reference_internal,
                    "(height, width) uint8 view without a copy; arr[y, x] is cell (x, y), row 0 at the origin (bottom).");
-  nb::class_<LaserScan>(m, "LaserScan", "sensor_msgs/LaserScan semantics; no return = +inf (REP-117).")
+  nb::class_<LaserScan>(m, "LaserScan", "sensor_msgs/LaserScan semantics (REP-117): no return = +inf, no reading (a dropout) = NaN.")
       .def_ro("angle_min", &LaserScan::angle_min)
       .def_ro("angle_increment", &LaserScan::angle_increment)
       .def_ro("range_min", &LaserScan::range_min)

@@ -38,7 +38,7 @@ void bind_sim(nb::module_& m) {
            "The same command for `seconds` of simulated time.")
       .def_prop_ro("scan_ready", &Simulation::scan_ready, "A new periodic scan came with the last step.")
       .def_prop_ro("scan", [](const Simulation& s) { return ranges_copy(s.last_scan()); }, nb::rv_policy::move,
-                   "The latest periodic scan's ranges, float32 metres (+inf: no return), beam 0 along robot x.")
+                   "The latest periodic scan's ranges, float32 metres (+inf: no return, NaN: a dropout), beam 0 along robot x.")
       .def_prop_ro("last_scan", &Simulation::last_scan, nb::rv_policy::copy)
       .def_prop_ro("time", &Simulation::time, "Simulated seconds.")
       .def_prop_ro("pose", &Simulation::pose, "Ground truth, map frame.")

@@ -98,7 +98,8 @@ bool MovingObstacleTracker::seen_free(const Vec2& point) const {
       i %= n;
     }
     // The beam through the point and both its neighbours must have gone beyond it (no return within
-    // range_max counts): one beam alone may be a dropout, or graze the edge of what is there.
+    // range_max counts, and so does a dropout's missing reading): one beam alone may be a dropout,
+    // or graze the edge of what is there.
     const auto beyond = [&](long j) {
       const float r = p.ranges[static_cast<std::size_t>((j + n) % n)];
       return !LaserScan::is_hit(r) || r > distance + config_.free_margin;

@@ -151,6 +151,7 @@ void add_map_fields(FieldTable& t, ExplorationConfig& c) {
   t.add("mapping", "clamp_max", c.mapping.clamp_max);
   t.add("mapping", "occupancy_threshold", c.mapping.occupancy_threshold);
   t.add("mapping", "hit_extension", c.mapping.hit_extension);
+  t.add("mapping", "range_noise_stddev", c.mapping.range_noise_stddev);
   t.add("inflation", "inscribed_radius", c.inflation.inscribed_radius);
   t.add("inflation", "inflation_radius", c.inflation.inflation_radius);
   t.add("inflation", "cost_scaling_factor", c.inflation.cost_scaling_factor);
@@ -368,6 +369,8 @@ ExplorationConfig load_exploration_config(const std::string& yaml_path, const Ex
   if (!states(root, "controller", "inflation_cost_scaling_factor"))
     config.controller.inflation_cost_scaling_factor = config.inflation.cost_scaling_factor;
   if (!states(root, "td3_controller", "goal_tolerance")) config.td3.goal_tolerance = config.controller.goal_tolerance;
+  // The sensor model allows for the noise of the lidar the simulator models.
+  if (!states(root, "mapping", "range_noise_stddev")) config.mapping.range_noise_stddev = config.sim.lidar.noise_stddev;
   try {
     config.validate();
   } catch (const ParameterError& e) {

@@ -13,11 +13,15 @@ namespace fhdrl::mapping_detail {
 /// OctoMap's conversion, kept in float so both backends add bit-identical increments.
 inline float logit(double p) { return static_cast<float>(std::log(p / (1.0 - p))); }
 
-/// Calls on_beam(end, is_hit, beam) for every usable beam: end is the map-frame endpoint (metres)
-/// of a hit, pushed hit_extension along the beam, or the range_max point of a no-hit; beam is its
-/// index in scan.ranges.
+/// Calls on_beam(hit_end, free_end, is_hit, beam) for every usable beam (map frame, metres):
+///  - free_end is where the beam's free space ends: a hit's measured endpoint pushed hit_extension
+///    along the beam, or the range_max point of a no-hit;
+///  - hit_end is the point whose cell a hit marks: free_end pushed a further hit_offset (equal to
+///    free_end when hit_offset is 0, and for a no-hit);
+///  - beam is its index in scan.ranges.
 template <class OnBeam>
-void for_each_beam(const LaserScan& scan, const Pose2& pose, double hit_extension, OnBeam&& on_beam) {
+void for_each_beam(const LaserScan& scan, const Pose2& pose, double hit_extension, double hit_offset,
+                   OnBeam&& on_beam) {
   const double range_max = scan.range_max;
   const Vec2 origin = pose.position();
   // One sin/cos pair per scan; beam directions follow by rotation (error ~1e-14 after 360 beams).
@@ -32,12 +36,24 @@ void for_each_beam(const LaserScan& scan, const Pose2& pose, double hit_extensio
     c = next_c;
     if (std::isnan(r) || r < scan.range_min) continue;
     if (std::isfinite(r) && r <= range_max) {
-      on_beam(Vec2(origin + (static_cast<double>(r) + hit_extension) * dir), true, beam);
+      const double free_range = static_cast<double>(r) + hit_extension;
+      const Vec2 free_end(origin + free_range * dir);
+      if (hit_offset == 0.0) {
+        on_beam(free_end, free_end, true, beam);
+      } else {
+        on_beam(Vec2(origin + (free_range + hit_offset) * dir), free_end, true, beam);
+      }
     } else if (std::isfinite(range_max) && range_max > 0.0) {
-      on_beam(Vec2(origin + range_max * dir), false, beam);
+      const Vec2 end(origin + range_max * dir);
+      on_beam(end, end, false, beam);
     }
   }
 }
+
+/// How far beyond its measured range a hit is marked: two standard deviations of the range noise
+/// the sensor model assumes, so that a wall's face, which noisy returns straddle, is marked on its
+/// far side and the cell in front of it keeps more misses than hits.
+inline double hit_offset(const MapperConfig& config) { return 2.0 * config.range_noise_stddev; }
 
 inline void validate_geometry(const GridGeometry& g) {
   require(g.width > 0, "geometry.width", "> 0", g.width);

@@ -23,6 +23,7 @@ LogOddsMapper::LogOddsMapper(const GridGeometry& geometry, const MapperConfig& c
   max_ = logit(config.clamp_max);
   threshold_ = logit(config.occupancy_threshold);
   hit_extension_ = config.hit_extension;
+  hit_offset_ = mapping_detail::hit_offset(config);
 }
 
 std::optional<float> LogOddsMapper::log_odds(Cell c) const {
@@ -113,7 +114,8 @@ void LogOddsMapper::integrate(const LaserScan& scan, const Pose2& sensor_pose) {
   const Vec2 origin = sensor_pose.position();
   if (origin.allFinite() && std::isfinite(sensor_pose.yaw)) {
     // Endpoints first: a cell hit anywhere in this scan takes the hit and no miss.
-    mapping_detail::for_each_beam(scan, sensor_pose, hit_extension_, [&](const Vec2& end, bool hit, std::size_t) {
+    mapping_detail::for_each_beam(scan, sensor_pose, hit_extension_, hit_offset_,
+                                  [&](const Vec2& end, const Vec2&, bool hit, std::size_t) {
       if (!hit) return;
       const Cell c = geometry_.cell_of(end);
       if (!geometry_.contains(c)) return;
@@ -123,8 +125,8 @@ void LogOddsMapper::integrate(const LaserScan& scan, const Pose2& sensor_pose) {
       cell.stamp = epoch_;
       apply(cell, i, hit_);
     });
-    mapping_detail::for_each_beam(scan, sensor_pose, hit_extension_,
-                                  [&](const Vec2& end, bool, std::size_t) { trace_free(origin, end); });
+    mapping_detail::for_each_beam(scan, sensor_pose, hit_extension_, hit_offset_,
+                                  [&](const Vec2&, const Vec2& free_end, bool, std::size_t) { trace_free(origin, free_end); });
   }
   changed_ = changed_x0_ <= changed_x1_ ? CellRect{changed_x0_, changed_y0_, changed_x1_, changed_y1_} : CellRect{};
 }

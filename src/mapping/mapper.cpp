@@ -18,13 +18,16 @@ void MapperConfig::validate() const {
           "in (occupancy_threshold, 1)", clamp_max);
   require(hit_extension >= 0.0 && hit_extension <= 0.01, "MapperConfig.hit_extension", "in [0, 0.01] metres",
           hit_extension);
+  require(range_noise_stddev >= 0.0 && range_noise_stddev <= 0.1, "MapperConfig.range_noise_stddev",
+          "in [0, 0.1] metres", range_noise_stddev);
 }
 
 void hit_cells(const LaserScan& scan, const Pose2& sensor_pose, const GridGeometry& geometry,
                const MapperConfig& config, std::vector<std::int64_t>& out) {
   out.assign(scan.size(), -1);
   if (!sensor_pose.position().allFinite() || !std::isfinite(sensor_pose.yaw)) return;
-  mapping_detail::for_each_beam(scan, sensor_pose, config.hit_extension, [&](const Vec2& end, bool hit, std::size_t beam) {
+  mapping_detail::for_each_beam(scan, sensor_pose, config.hit_extension, mapping_detail::hit_offset(config),
+                                [&](const Vec2& end, const Vec2&, bool hit, std::size_t beam) {
     if (!hit) return;
     const Cell c = geometry.cell_of(end);
     if (geometry.contains(c)) out[beam] = static_cast<std::int64_t>(geometry.index(c));

@@ -15,7 +15,7 @@ using mapping_detail::logit;
 struct OctoMapMapper::Impl {
   Impl(const GridGeometry& g, const MapperConfig& config)
       : geometry(g), tree(g.resolution), grid(g, OccupancyGrid::kUnknown), threshold(logit(config.occupancy_threshold)),
-        miss(logit(config.prob_miss)), hit_extension(config.hit_extension) {
+        miss(logit(config.prob_miss)), hit_extension(config.hit_extension), hit_offset(mapping_detail::hit_offset(config)) {
     tree.setProbHit(config.prob_hit);
     tree.setProbMiss(config.prob_miss);
     tree.setClampingThresMin(config.clamp_min);
@@ -56,14 +56,14 @@ struct OctoMapMapper::Impl {
     // then occupied beats free so every voxel is updated once per scan.
     free_keys.clear();
     occupied_keys.clear();
-    mapping_detail::for_each_beam(scan, pose, hit_extension, [&](const Vec2& end, bool hit, std::size_t) {
-      const octomap::point3d e = to_tree(end);
-      if (tree.computeRayKeys(sensor, e, ray)) {
+    mapping_detail::for_each_beam(scan, pose, hit_extension, hit_offset,
+                                  [&](const Vec2& hit_end, const Vec2& free_end, bool hit, std::size_t) {
+      if (tree.computeRayKeys(sensor, to_tree(free_end), ray)) {
         for (const octomap::OcTreeKey& k : ray)
           if (on_grid(k)) free_keys.insert(k);
       }
       octomap::OcTreeKey k;
-      if (hit && tree.coordToKeyChecked(e, k) && on_grid(k)) occupied_keys.insert(k);
+      if (hit && tree.coordToKeyChecked(to_tree(hit_end), k) && on_grid(k)) occupied_keys.insert(k);
     });
     for (const octomap::OcTreeKey& k : occupied_keys) free_keys.erase(k);
     // Cells reset_cells() set back to unknown hold log-odds 0, as a new node starts: they take
@@ -108,6 +108,7 @@ struct OctoMapMapper::Impl {
   float threshold;
   float miss;  // log-odds of one miss from unknown
   double hit_extension;
+  double hit_offset;
   octomap::key_type key_offset = 0;
   octomap::key_type plane_key = 0;
   octomap::KeyRay ray;

@@ -543,9 +543,11 @@ void Simulation::Impl::cast(LaserScan& scan) {
       }
     }
     if (std::isfinite(range) && lc.noise_stddev > 0.0) range += lidar_rng.normal(0.0, lc.noise_stddev);
-    if (lc.dropout > 0.0 && lidar_rng.uniform() < lc.dropout) range = std::numeric_limits<double>::infinity();
+    // A dropped beam gives no reading (NaN), not "nothing within range": clearing free space along
+    // it would clear through the wall it never saw.
+    const bool dropped = lc.dropout > 0.0 && lidar_rng.uniform() < lc.dropout;
     const bool valid = range >= lc.range_min && range <= lc.range_max;
-    scan.ranges[i] = valid ? static_cast<float>(range) : LaserScan::kNoHit;
+    scan.ranges[i] = dropped ? LaserScan::kInvalid : valid ? static_cast<float>(range) : LaserScan::kNoHit;
   }
 }
 

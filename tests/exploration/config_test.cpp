@@ -86,6 +86,16 @@ TEST(ExplorationConfig, EveryFieldHasItsOwnKey) {
   EXPECT_GT(moved, 100);
 }
 
+TEST(ExplorationConfig, TheMappersNoiseModelFollowsTheLidarUnlessStated) {
+  const ExplorationConfig noisy = load_exploration_config(write_temp("noisy.yaml", "lidar:\n  noise_stddev: 0.02\n"));
+  EXPECT_DOUBLE_EQ(noisy.mapping.range_noise_stddev, 0.02);
+  const ExplorationConfig exact =
+      load_exploration_config(write_temp("exact.yaml", "lidar:\n  noise_stddev: 0.02\nmapping:\n  range_noise_stddev: 0.0\n"));
+  EXPECT_DOUBLE_EQ(exact.mapping.range_noise_stddev, 0.0);
+  EXPECT_DOUBLE_EQ(load_exploration_config(write_temp("plain.yaml", "loop:\n  control_hz: 10.0\n")).mapping.range_noise_stddev,
+                   0.0);
+}
+
 TEST(ExplorationConfig, TheRobotFillsWhatItImpliesAndPartsMustAgree) {
   const ExplorationConfig big = load_exploration_config(write_temp("big.yaml", "robot:\n  footprint_radius: 0.3\n  max_v: 0.5\n"));
   EXPECT_DOUBLE_EQ(big.inflation.inscribed_radius, 0.3);

@@ -132,9 +132,9 @@ TEST_P(SequenceTest, MapMatchesTheGroundTruth) {
 INSTANTIATE_TEST_SUITE_P(Backends, SequenceTest, ::testing::Values("logodds", "octomap"),
                          [](const auto& info) { return info.param; });
 
-void expect_backends_agree(const OccupancyGrid& truth, const ScanRun& run) {
-  LogOddsMapper native(truth.geometry);
-  OctoMapMapper octo(truth.geometry);
+void expect_backends_agree(const OccupancyGrid& truth, const ScanRun& run, const MapperConfig& config = {}) {
+  LogOddsMapper native(truth.geometry, config);
+  OctoMapMapper octo(truth.geometry, config);
   for (std::size_t k = 0; k < run.scans.size(); ++k) {
     native.integrate(run.scans[k], run.poses[k]);
     octo.integrate(run.scans[k], run.poses[k]);
@@ -158,6 +158,14 @@ void expect_backends_agree(const OccupancyGrid& truth, const ScanRun& run) {
 TEST(BackendAgreement, AsciiRooms) {
   const OccupancyGrid truth = rooms();
   expect_backends_agree(truth, scans_along_path(truth, 30, 2));
+}
+
+TEST(BackendAgreement, AsciiRoomsUnderTheRangeNoiseModel) {
+  // Hits marked 2 sigma beyond the range, free space ending at it: the same cells in both.
+  const OccupancyGrid truth = rooms();
+  MapperConfig config;
+  config.range_noise_stddev = 0.02;
+  expect_backends_agree(truth, scans_along_path(truth, 30, 2), config);
 }
 
 TEST(BackendAgreement, SharedMapTb3World) {

@@ -74,6 +74,36 @@ TEST_P(MapperTest, OneBeamFreesTheRayAndMarksTheEndpoint) {
   EXPECT_EQ(m->last_changed(), (CellRect{1, 2, 9, 3}));
 }
 
+TEST_P(MapperTest, RangeNoiseModelMarksTheHitTwoSigmaOutAndClearsOnlyToTheRange) {
+  MapperConfig c;
+  c.range_noise_stddev = 0.02;
+  auto m = make(kGeometry, c);
+  // 0.62 m from x = 0.15 ends at x = 0.77, in cell 7; the hit is marked at 0.81, in cell 8.
+  m->integrate(single_beam(0.0, 0.62f), kSensor);
+  EXPECT_EQ(cells_with(m->grid(), OccupancyGrid::kFree), row_cells(1, 6, 2));
+  EXPECT_FALSE(log_odds_of(*m, {7, 2}).has_value()) << "free space ends at the measured range";
+  EXPECT_EQ(cells_with(m->grid(), OccupancyGrid::kOccupied), row_cells(8, 8, 2));
+  EXPECT_NEAR(*log_odds_of(*m, {8, 2}), kHit, 1e-6);
+}
+
+TEST_P(MapperTest, NoisyReturnsFromAWallFaceLeaveTheCellInFrontFreeUnderTheNoiseModel) {
+  // A wall whose face is the boundary x = 0.80 between cells 7 and 8, 0.65 m ahead, seen by 400
+  // scans with 2 cm Gaussian range noise. Half the returns end short of the face, in cell 7.
+  for (const double model : {0.0, 0.02}) {
+    MapperConfig c;
+    c.range_noise_stddev = model;
+    auto m = make(kGeometry, c);
+    Rng rng(7);
+    for (int k = 0; k < 400; ++k) m->integrate(single_beam(0.0, static_cast<float>(0.65 + rng.normal(0.0, 0.02))), kSensor);
+    // Exact model: cell 7 takes a hit from every short return and a miss from every long one, and a
+    // hit (+0.85) outweighs a miss (-0.41), so the free cell reads occupied. With the noise model it
+    // takes a hit only from returns over 4 cm short (2.3 %) and still a miss from every long one.
+    EXPECT_EQ(m->grid().at({7, 2}), model > 0.0 ? OccupancyGrid::kFree : OccupancyGrid::kOccupied) << model;
+    EXPECT_EQ(m->grid().at({8, 2}), OccupancyGrid::kOccupied) << model;
+    EXPECT_EQ(m->grid().at({6, 2}), OccupancyGrid::kFree) << model;
+  }
+}
+
 TEST_P(MapperTest, RepeatedUpdatesAddUpAndSaturateAtTheClamps) {
   auto m = make();
   for (int n = 1; n <= 8; ++n) {
@@ -256,6 +286,9 @@ TEST(MapperConfig, DefaultsAreValidAndBadFieldsAreNamed) {
   c = {};
   c.hit_extension = -1.0;
   EXPECT_EQ(field_of(c), "MapperConfig.hit_extension");
+  c = {};
+  c.range_noise_stddev = 0.5;
+  EXPECT_EQ(field_of(c), "MapperConfig.range_noise_stddev");
   c = {};
   c.prob_hit = 1.5;
   try {

@@ -274,10 +274,12 @@ TEST(Lidar, NoiseAndDropout) {
   for (int rep = 0; rep < 10; ++rep) {
     const LaserScan& scan = sim.cast_scan();
     for (std::size_t i = 0; i < scan.size(); ++i) {
-      if (!LaserScan::is_hit(scan.ranges[i])) {
+      // A dropout reads NaN (no reading), never +inf: every beam in the closed room has a wall to hit.
+      if (std::isnan(scan.ranges[i])) {
         ++dropped;
         continue;
       }
+      ASSERT_TRUE(LaserScan::is_hit(scan.ranges[i])) << "beam " << i;
       const double e = scan.ranges[i] - box_range(start.x, start.y, start.yaw + scan.angle(i), {0.05, 0.05}, {1.95, 1.45});
       sum_sq += e * e;
       ++hits;

@@ -44,6 +44,7 @@ class LogOddsMapper final : public Mapper {
   std::uint32_t epoch_ = 0;
   float hit_ = 0.0f, miss_ = 0.0f, min_ = 0.0f, max_ = 0.0f, threshold_ = 0.0f;
   double hit_extension_ = 0.0;
+  double hit_offset_ = 0.0;
   CellRect changed_;
   int changed_x0_ = 0, changed_y0_ = 0, changed_x1_ = 0, changed_y1_ = 0;
 };

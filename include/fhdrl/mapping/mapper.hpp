@@ -3,7 +3,8 @@
 ///
 /// Both backends share one beam model so that their maps agree cell for cell:
 ///  - a range r with range_min <= r <= range_max is a hit: the cells the ray crosses get one miss
-///    update, the endpoint cell one hit update;
+///    update, the endpoint cell one hit update; with range_noise_stddev σ > 0 the hit is marked at
+///    r + 2σ while free space still ends at r (see MapperConfig);
 ///  - +inf or a finite r > range_max is a no-hit: the ray is cleared up to range_max, no endpoint;
 ///  - r < range_min or NaN is ignored;
 ///  - within one scan every cell is updated at most once and a hit beats a miss (OctoMap's
@@ -32,6 +33,12 @@ struct MapperConfig {
   /// Metres a hit endpoint is pushed along its beam. A ray that stops on a wall's face lands on a
   /// cell boundary, where rounding would pick the free cell in front of the wall half the time.
   double hit_extension = 1e-4;
+  /// Metres of Gaussian range noise the sensor model allows for (0: exact ranges). Noisy returns
+  /// from a wall straddle its face, so the free cell in front of it would take a hit from every
+  /// short return and read occupied: the wall grows into the room by a cell. With σ > 0 a hit is
+  /// marked 2σ beyond its measured range, and free space is still cleared only up to that range,
+  /// so the cell in front takes a hit only from returns more than 2σ short (2.3 %).
+  double range_noise_stddev = 0.0;
 
   /// Throws ParameterError naming the first field out of range and its value.
   void validate() const;

@@ -15,7 +15,7 @@ struct LidarConfig {
   double range_max = 3.5;         ///< metres; no return within it reads +inf
   double rate_hz = 5.0;           ///< scans per simulated second
   double noise_stddev = 0.0;      ///< metres, Gaussian added to every hit
-  double dropout = 0.0;           ///< probability that a beam reads +inf
+  double dropout = 0.0;           ///< probability that a beam gives no reading (NaN, REP-117)
   double mount_x = 0.0;           ///< metres ahead of the robot centre, robot frame
   /// Cast beams through Box2D's broadphase (b2World::RayCast) instead of the exact grid walk over
   /// the static cells plus a direct test against each obstacle. Both give the same ranges; the
