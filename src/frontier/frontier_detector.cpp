@@ -26,13 +26,22 @@ void FrontierConfig::validate() const {
 
 namespace {
 
-// Fraction of the cells with an occupied cell at most two cells away. Grazing lidar rays clear
-// short runs of a wall's face, and the unknown inside of the wall then shows through as a
+// How many of a cluster's cells have an occupied cell at most two cells away. Grazing lidar rays
+// clear short runs of a wall's face, and the unknown inside of the wall then shows through as a
 // "frontier" that hugs the wall and that no viewpoint can ever clear; real frontiers come near
-// walls only at their ends.
-double wall_contact_fraction(const OccupancyGrid& grid, const std::vector<Cell>& cells) {
+// walls only at their ends, or where such a run joins them.
+struct WallContact {
+  std::size_t touching = 0;  ///< cells within two cells of an occupied cell
+  std::size_t open = 0;      ///< the others
+  double fraction() const {
+    const std::size_t n = touching + open;
+    return n == 0 ? 0.0 : static_cast<double>(touching) / static_cast<double>(n);
+  }
+};
+
+WallContact wall_contact(const OccupancyGrid& grid, const std::vector<Cell>& cells) {
   const GridGeometry& g = grid.geometry;
-  std::size_t touching = 0;
+  WallContact contact;
   for (const Cell& c : cells) {
     bool touch = false;
     for (int dy = -2; dy <= 2 && !touch; ++dy)
@@ -40,9 +49,9 @@ double wall_contact_fraction(const OccupancyGrid& grid, const std::vector<Cell>&
         const Cell n{c.x + dx, c.y + dy};
         touch = g.contains(n) && grid.is_occupied(n);
       }
-    touching += touch;
+    (touch ? contact.touching : contact.open) += 1;
   }
-  return cells.empty() ? 0.0 : static_cast<double>(touching) / static_cast<double>(cells.size());
+  return contact;
 }
 
 bool touches_occupied(const OccupancyGrid& grid, Cell c) {
@@ -136,8 +145,18 @@ const std::vector<Frontier>& FrontierDetector::cluster(const OccupancyGrid& grid
     if (length < config_.min_size_m &&
         !(config_.min_passage_m > 0.0 && length >= config_.min_passage_m && spans_passage(grid, queue_)))
       continue;
-    if (config_.max_wall_contact_fraction < 1.0 && wall_contact_fraction(grid, queue_) > config_.max_wall_contact_fraction)
-      continue;
+    if (config_.max_wall_contact_fraction < 1.0) {
+      // A cluster that mostly hugs walls is a wall's inside, unless its cells away from any wall
+      // alone make a frontier of the minimum size: a real frontier that a run along a wall's face
+      // has joined (a corridor's far end seen down the corridor, whose faces grazing rays cleared).
+      // A frontier between two walls has two touching cells at each end, so of one just
+      // min_size_m long, min_size_m less four cells is open.
+      const WallContact contact = wall_contact(grid, queue_);
+      const double open_needed = std::max(config_.min_size_m - 4.0 * g.resolution, g.resolution);
+      if (contact.fraction() > config_.max_wall_contact_fraction &&
+          static_cast<double>(contact.open) * g.resolution < open_needed - 1e-9)
+        continue;
+    }
     Frontier f;
     const double count = static_cast<double>(queue_.size());
     // Mean of the cell centres, from integer sums (exact for any realistic cluster).

@@ -470,6 +470,46 @@ TEST(FrontierDetector, WallSeamsAreDroppedRealFrontiersKept) {
   EXPECT_EQ(fs[0].cells.size(), 11u);
 }
 
+TEST(FrontierDetector, AFrontierJoinedByAWallFaceRunIsKept) {
+  // A corridor seen from its far end: the frontier across its open end (the top row) has joined the
+  // run of the right wall's face that grazing rays cleared (the column next to the '?' column).
+  // Most of the 35 cells lie within two cells of a wall, but the 14 away from any wall (0.70 m at
+  // 5 cm) are as long as the open part of a frontier of the minimum size between two walls: less
+  // the two touching cells at each end, 0.50 m - 0.20 m here.
+  const OccupancyGrid grid = grid_from_ascii(R"(
+    ??????????????????????
+    #.................?###
+    #.................?###
+    #.................?###
+    #.................?###
+    #.................?###
+    #.................?###
+    #.................?###
+    #.................?###
+    #.................?###
+    #.................?###
+    #.................?###
+    #.................?###
+    #.................?###
+    #.................?###
+    #.................?###
+    #.................?###
+    #.................?###
+    #.................?###
+    #.................?###
+    ######################
+  )");
+  FrontierDetector pure(FrontierConfig{0.5, 1.5, 0.5, 1.0});
+  ASSERT_EQ(pure.cluster(grid).size(), 1u);
+  ASSERT_EQ(pure.cluster(grid)[0].cells.size(), 35u) << "17 across the top, 18 more down the face";
+  FrontierDetector kept(FrontierConfig{0.5, 1.5, 0.5, 0.5});
+  ASSERT_EQ(kept.cluster(grid).size(), 1u) << "21 of 35 cells touch a wall, but 14 do not";
+  // With a minimum size whose open part exceeds those 14 cells' 0.70 m (0.95 m - 0.20 m), the
+  // cluster is a wall's inside again.
+  FrontierDetector strict(FrontierConfig{0.95, 1.5, 0.5, 0.5});
+  EXPECT_TRUE(strict.cluster(grid).empty());
+}
+
 TEST(FrontierDetector, RingFrontierGoalIsNotAtItsCentroid) {
   // A robot in an open area sees a disc: the frontier is a ring whose centroid is the robot's own
   // cell. The goal must lie near the ring, not at the robot.

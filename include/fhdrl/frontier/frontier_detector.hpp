@@ -16,7 +16,10 @@ struct FrontierConfig {
   double start_search_radius_m = 0.5;  ///< see PathDistanceField::compute, metres
   /// Clusters in which more than this fraction of cells lie within two cells of an occupied cell
   /// are dropped: they are the unknown insides of walls seen through cells that grazing rays
-  /// cleared, which no viewpoint can explore. 1 keeps every cluster (the paper's Algorithm 1 alone).
+  /// cleared, which no viewpoint can explore. A cluster whose other cells alone are as long as the
+  /// open part of a minimum-size frontier between two walls (min_size_m less the two cells at
+  /// each end that touch them) is kept all the same: a real frontier joined by such a run.
+  /// 1 keeps every cluster (the paper's Algorithm 1 alone).
   double max_wall_contact_fraction = 0.5;
   /// A cluster shorter than min_size_m is kept when it spans a passage: at least this long, nearly
   /// straight (its two ends at least 80 % of its length apart) and with an occupied cell next to
