@@ -73,7 +73,7 @@ std::vector<double> trace(const SimConfig& cfg, std::uint64_t seed, bool estimat
     const Pose2 p = estimate ? sim.estimated_pose() : sim.pose();
     out.insert(out.end(), {p.x, p.y, p.yaw});
     if (sim.scan_ready())
-      for (float r : sim.last_scan().ranges) out.push_back(r);
+      for (float r : sim.last_scan().ranges) out.push_back(std::isnan(r) ? -1.0 : r);  // NaN != NaN
   }
   return out;
 }
