@@ -130,6 +130,8 @@ td3_controller:                # --controller td3 (observation layout: from the 
   safety_filter: true          # veto commands whose arc enters the inscribed band
   safety_horizon_s: 0.6        # s of the arc checked
   safety_distance: 0.25        # m of the arc checked at most
+  handover_after_s: 1.0        # s of refusals in a row, then the classical controller drives (0: never)
+  handover_distance: 1.0       # m it drives before the policy resumes
   collision:
     robot_radius: 0.22         # m, robot.footprint_radius + 1 cm (see docs/design/td3.md)
     unknown_is_obstacle: false

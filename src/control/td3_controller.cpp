@@ -26,6 +26,10 @@ void Td3ControllerConfig::validate() const {
           "> 0 seconds", safety_horizon_s);
   require(std::isfinite(safety_distance) && safety_distance > 0.0, "td3_controller.safety_distance", "> 0 metres",
           safety_distance);
+  require(std::isfinite(handover_after_s) && handover_after_s >= 0.0, "td3_controller.handover_after_s",
+          ">= 0 seconds (0: off)", handover_after_s);
+  require(std::isfinite(handover_distance) && handover_distance > 0.0, "td3_controller.handover_distance",
+          "> 0 metres", handover_distance);
   collision.validate();
   dynamic_shield.validate();
 }
@@ -41,6 +45,9 @@ const char* to_string(Td3ControllerConfig::GoalMode mode) {
 }
 
 namespace {
+
+// m/s: a command the filter lets through ends a run of refusals only when it drives.
+constexpr double kDrivingSpeed = 0.02;
 
 const Td3ControllerConfig& validated(const Td3ControllerConfig& c) {
   c.validate();
@@ -72,9 +79,15 @@ std::unique_ptr<Td3Controller> Td3Controller::from_file(const std::string& path,
   return std::make_unique<Td3Controller>(std::move(loaded.mlp), loaded.metadata, adapted, path);
 }
 
+void Td3Controller::set_fallback(std::unique_ptr<Controller> fallback) {
+  fallback_ = std::move(fallback);
+  if (fallback_ && !path_.empty()) fallback_->set_path(path_);
+}
+
 void Td3Controller::set_path(const Path& path) {
   path_ = path;
   segment_ = 0;
+  if (fallback_) fallback_->set_path(path);
   // A new plan is a new goal: act on the next control step instead of holding the old command.
   last_bucket_ = -1;
 }
@@ -100,6 +113,43 @@ void Td3Controller::reset() {
   actions_ = interventions_ = rotations_ = shield_interventions_ = 0;
   observation_.reset_history();
   shield_.reset();
+  if (fallback_) fallback_->reset();
+  refused_since_ = -1.0;
+  handing_over_ = false;
+  handover_travel_ = 0.0;
+  handovers_ = 0;
+}
+
+ControlOutput Td3Controller::fallback_step(const ControlInput& in) {
+  const Vec2 robot = in.pose.position();
+  handover_travel_ += (robot - last_position_).norm();
+  last_position_ = robot;
+  ControlOutput out;
+  if (handover_travel_ >= config_.handover_distance) {
+    handing_over_ = false;  // far enough: the policy drives again from its next action
+    last_bucket_ = -1;
+    refused_since_ = -1.0;
+    out.status = ControlOutput::Status::Blocked;
+    return out;
+  }
+  out = fallback_->compute(in);
+  if (out.status != ControlOutput::Status::Running) {
+    handing_over_ = false;
+    last_bucket_ = -1;
+    return out;
+  }
+  // The tracker does not shield itself against moving obstacles; this controller promises to.
+  if (config_.dynamic_shield.enabled) {
+    const auto bucket = static_cast<std::int64_t>(std::floor(in.time / config_.action_period + 1e-6));
+    if (bucket != last_bucket_) {
+      last_bucket_ = bucket;
+      shield_.observe(*in.scan, in.pose, in.time);
+    }
+    out.command = shield_.filter(out.command, in.pose);
+    shield_interventions_ += shield_.intervened();
+  }
+  sent_command_ = out.command;
+  return out;
 }
 
 ControlOutput Td3Controller::compute(const ControlInput& in) {
@@ -115,6 +165,10 @@ ControlOutput Td3Controller::compute(const ControlInput& in) {
     sent_command_ = {};
     last_bucket_ = -1;
     return out;
+  }
+  if (handing_over_) {
+    const ControlOutput out = fallback_step(in);
+    if (handing_over_ || out.status == ControlOutput::Status::GoalReached) return out;
   }
   // Act once per scan period, on the first control step after a scan, as the policy was trained.
   const auto bucket = static_cast<std::int64_t>(std::floor(in.time / config_.action_period + 1e-6));
@@ -153,6 +207,18 @@ ControlOutput Td3Controller::compute(const ControlInput& in) {
                          !checker_.trajectory_collides(*in.costmap, in.pose, turn, config_.safety_horizon_s,
                                                        config_.safety_distance);
     out.command = turn_ok ? turn : Twist{};
+    if (refused_since_ < 0.0) refused_since_ = in.time;
+    if (fallback_ && config_.handover_after_s > 0.0 && in.time - refused_since_ >= config_.handover_after_s - 1e-9) {
+      // The policy cannot find a way the filter accepts: the tracker drives for a while.
+      handing_over_ = true;
+      ++handovers_;
+      handover_travel_ = 0.0;
+      last_position_ = robot;
+      const ControlOutput tracked = fallback_step(in);
+      if (handing_over_) return tracked;
+    }
+  } else if (std::abs(out.command.v) > kDrivingSpeed) {
+    refused_since_ = -1.0;  // turning on the spot between refusals is no way through
   }
   sent_command_ = out.command;
   return out;

@@ -52,7 +52,9 @@ std::unique_ptr<Controller> make_controller(ControllerKind kind, const Explorati
   }
   Td3ControllerConfig td3 = config.td3;
   td3.goal_tolerance = config.controller.goal_tolerance;
-  return Td3Controller::from_file(resolve_td3_weights(weights), td3);
+  std::unique_ptr<Td3Controller> controller = Td3Controller::from_file(resolve_td3_weights(weights), td3);
+  controller->set_fallback(std::make_unique<RegulatedPurePursuit>(config.controller));
+  return controller;
 }
 
 std::unique_ptr<Controller> make_controller(const std::string& name, const ExplorationConfig& config,

@@ -279,6 +279,8 @@ void add_td3_fields(FieldTable& t, Td3ControllerConfig& d) {
   t.add(s, "safety_filter", d.safety_filter);
   t.add(s, "safety_horizon_s", d.safety_horizon_s);
   t.add(s, "safety_distance", d.safety_distance);
+  t.add(s, "handover_after_s", d.handover_after_s);
+  t.add(s, "handover_distance", d.handover_distance);
   add_collision_fields(t, s + ".collision", d.collision);
   add_shield_fields(t, "td3_controller.dynamic_shield", d.dynamic_shield);
 }

@@ -1,3 +1,4 @@
+#include <fhdrl/control/controller.hpp>
 #include <fhdrl/control/policy_observation.hpp>
 #include <fhdrl/control/td3_controller.hpp>
 #include <fhdrl/core/ascii_grid.hpp>
@@ -11,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <string>
 
 namespace fhdrl {
@@ -496,6 +498,86 @@ TEST_F(ControllerFixture, SafetyFilterStopsADriveIntoALethalCell) {
   Td3Controller raw = make(c);
   raw.set_path({Vec2(0.175, 0.125), Vec2(3.0, 0.125)});
   EXPECT_GT(raw.compute(in).command.v, 0.2);
+}
+
+// A tracker that always drives the same command and counts the paths it was given.
+struct FixedTracker : Controller {
+  Twist command{0.1, 0.3};
+  int* paths;
+  explicit FixedTracker(int* p) : paths(p) {}
+  std::string name() const override { return "fixed"; }
+  void set_path(const Path&) override { ++*paths; }
+  ControlOutput compute(const ControlInput&) override { return {command, ControlOutput::Status::Running}; }
+  void reset() override {}
+};
+
+TEST_F(ControllerFixture, TheFallbackTrackerDrivesWhereTheFilterKeepsRefusingThePolicy) {
+  // The actor drives straight at a wall 0.325 m ahead: the filter refuses it at every step, and the
+  // turn it sends instead (omega ~ 0) goes nowhere.
+  const OccupancyGrid grid = grid_from_ascii(
+      "..........#\n"
+      "..........#\n"
+      "..........#\n"
+      "..........#\n"
+      "..........#\n",
+      0.05);
+  Costmap cm(grid.geometry, 0);
+  for (int y = 0; y < grid.height(); ++y)
+    for (int x = 0; x < grid.width(); ++x)
+      if (grid.is_occupied({x, y})) cm.at({x, y}) = Costmap::kLethal;
+  Td3ControllerConfig c;
+  c.handover_after_s = 1.0;
+  c.handover_distance = 0.1;
+  Td3Controller ctrl = make(c);
+  int paths = 0;
+  ctrl.set_path({Vec2(0.175, 0.125), Vec2(3.0, 0.125)});
+  ctrl.set_fallback(std::make_unique<FixedTracker>(&paths));
+  EXPECT_EQ(paths, 1) << "the fallback gets the path it joins on";
+  ControlInput in;
+  in.scan = &scan;
+  in.costmap = &cm;
+  in.pose = Pose2{0.175, 0.125, 0.0};
+  // 20 control steps of 0.05 s: refused for 0.95 s, no handover yet.
+  for (int k = 0; k < 20; ++k) {
+    in.time = 0.05 * k;
+    const ControlOutput out = ctrl.compute(in);
+    EXPECT_EQ(out.status, ControlOutput::Status::Blocked) << k;
+    EXPECT_DOUBLE_EQ(out.command.v, 0.0) << k;
+  }
+  EXPECT_EQ(ctrl.handovers(), 0);
+  in.time = 1.0;  // one second of refusals: the tracker drives
+  ControlOutput out = ctrl.compute(in);
+  EXPECT_EQ(out.status, ControlOutput::Status::Running);
+  EXPECT_DOUBLE_EQ(out.command.v, 0.1);
+  EXPECT_DOUBLE_EQ(out.command.omega, 0.3);
+  EXPECT_EQ(ctrl.handovers(), 1);
+  EXPECT_TRUE(ctrl.handing_over());
+  ctrl.set_path({Vec2(0.175, 0.125), Vec2(3.0, 0.125)});
+  EXPECT_EQ(paths, 2) << "a replan reaches the fallback too";
+  in.time = 1.05;
+  in.pose.x -= 0.05;  // driven 5 cm of the 10: still the tracker
+  EXPECT_DOUBLE_EQ(ctrl.compute(in).command.v, 0.1);
+  in.time = 1.1;
+  in.pose.x -= 0.06;  // 11 cm: the policy drives again, and is refused again
+  out = ctrl.compute(in);
+  EXPECT_FALSE(ctrl.handing_over());
+  EXPECT_EQ(out.status, ControlOutput::Status::Blocked);
+  EXPECT_EQ(ctrl.handovers(), 1);
+
+  // Without a fallback, or with the handover off, the policy stays refused.
+  Td3Controller alone = make(c);
+  alone.set_path({Vec2(0.175, 0.125), Vec2(3.0, 0.125)});
+  c.handover_after_s = 0.0;
+  Td3Controller off = make(c);
+  off.set_path({Vec2(0.175, 0.125), Vec2(3.0, 0.125)});
+  off.set_fallback(std::make_unique<FixedTracker>(&paths));
+  in.pose = Pose2{0.175, 0.125, 0.0};
+  for (int k = 0; k < 40; ++k) {
+    in.time = 0.05 * k;
+    EXPECT_EQ(alone.compute(in).status, ControlOutput::Status::Blocked) << k;
+    EXPECT_EQ(off.compute(in).status, ControlOutput::Status::Blocked) << k;
+  }
+  EXPECT_EQ(alone.handovers() + off.handovers(), 0);
 }
 
 TEST_F(ControllerFixture, VisibleCarrotDoesNotCutACorner) {

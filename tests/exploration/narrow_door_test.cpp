@@ -65,20 +65,18 @@ TEST(NarrowPassages, DoorsFromHalfAMetreArePassableWithTheClassicalController) {
   }
 }
 
-TEST(NarrowPassages, ASixtyCentimetreDoorIsPassableWithTheTd3Controller) {
-  expect_explored(door_world(0.60), "td3", "door 0.60");
+TEST(NarrowPassages, DoorsFromHalfAMetreArePassableWithTheTd3Controller) {
+  // The policy alone stalls at the 0.50 and 0.55 m doors (goals_exhausted at 86 %): its filter's
+  // disc has 3 cm a side there and the policy steers to a few centimetres. The classical
+  // controller takes over where the filter keeps refusing it (td3_controller.handover_after_s).
+  for (const double door : {0.50, 0.55, 0.60}) expect_explored(door_world(door), "td3", "door " + std::to_string(door));
 }
 
-// Known failures, kept as the acceptance of issue 15 §3 (not met): the TD3 controller gives up at
-// the 0.50 and 0.55 m doors (goals_exhausted at 86 %; the cause is not yet investigated), and
-// a 0.60 m corridor is never entered by either controller because the frontier across it is
-// shorter than frontier.min_size_m (0.75 m), so no goal is ever placed there (no_frontiers at 67 %).
+// Known failure, kept as the acceptance of issue 15 §3 (not met): a 0.60 m corridor is never
+// entered by either controller because the frontier across it is shorter than
+// frontier.min_size_m (0.75 m), so no goal is ever placed there (no_frontiers at 67 %).
 // With frontier.min_passage_m = 0.45 (off by default) the TD3 controller gets through the bend and
 // the classical one stalls in it (goals_exhausted at 75 %).
-TEST(NarrowPassages, DISABLED_NarrowerDoorsArePassableWithTheTd3Controller) {
-  for (const double door : {0.50, 0.55}) expect_explored(door_world(door), "td3", "door " + std::to_string(door));
-}
-
 TEST(NarrowPassages, DISABLED_ACorridorWithABendIsPassableWithBothControllers) {
   const OccupancyGrid world = bend_world();
   expect_far_room_counts(world, {6.5, 5.0});

@@ -59,6 +59,14 @@ struct Td3ControllerConfig {
   /// replaced by the grid command whose first predicted contact comes latest (DynamicShield). It
   /// acts before the costmap safety filter and never where no moving obstacle is predicted.
   DynamicShieldConfig dynamic_shield;
+  /// Where the safety filter has refused the policy for handover_after_s seconds with nothing but
+  /// turns on the spot in between (no command that drives got through), the
+  /// fallback tracker (set_fallback: the classical controller, when the factory builds this one)
+  /// drives along the same path for handover_distance metres of travel, then the policy resumes.
+  /// The policy steers to a few centimetres; a door 0.50 m wide leaves the filter's disc 3 cm a
+  /// side, so it stalls there, where path tracking passes. 0 turns the handover off.
+  double handover_after_s = 1.0;
+  double handover_distance = 1.0;  ///< metres
 
   /// Throws ParameterError naming the field and the bad value.
   void validate() const;
@@ -88,6 +96,9 @@ class Td3Controller : public Controller {
   /// One control step; command in the robot frame (m/s, rad/s). Needs in.scan (Blocked without).
   ControlOutput compute(const ControlInput& in) override;
   void reset() override;
+  /// The tracker that drives where the filter keeps refusing the policy (see handover_after_s);
+  /// none by default. It gets every path this controller gets.
+  void set_fallback(std::unique_ptr<Controller> fallback);
   /// The goal the policy steers at now (map frame, metres): carrot or path end per goal_mode.
   Vec2 choose_goal(const Vec2& robot, const Costmap* costmap);
 
@@ -105,6 +116,9 @@ class Td3Controller : public Controller {
   std::int64_t rotations() const { return rotations_; }
   /// Actions the dynamic-obstacle shield replaced since reset().
   std::int64_t shield_interventions() const { return shield_interventions_; }
+  /// Times the fallback tracker took over since reset(); whether it drives now.
+  std::int64_t handovers() const { return handovers_; }
+  bool handing_over() const { return handing_over_; }
   const DynamicShield& dynamic_shield() const { return shield_; }
 
  private:
@@ -126,6 +140,14 @@ class Td3Controller : public Controller {
   std::int64_t interventions_ = 0;
   std::int64_t rotations_ = 0;
   std::int64_t shield_interventions_ = 0;
+  std::unique_ptr<Controller> fallback_;
+  double refused_since_ = -1.0;  // s, start of the current run of filter refusals; < 0: none
+  bool handing_over_ = false;
+  double handover_travel_ = 0.0;  // metres driven under the fallback in this handover
+  Vec2 last_position_{0.0, 0.0};
+  std::int64_t handovers_ = 0;
+
+  ControlOutput fallback_step(const ControlInput& in);
 };
 
 }  // namespace fhdrl
