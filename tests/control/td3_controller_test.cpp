@@ -555,10 +555,10 @@ TEST_F(ControllerFixture, TheFallbackTrackerDrivesWhereTheFilterKeepsRefusingThe
   ctrl.set_path({Vec2(0.175, 0.125), Vec2(3.0, 0.125)});
   EXPECT_EQ(paths, 2) << "a replan reaches the fallback too";
   in.time = 1.05;
-  in.pose.x -= 0.05;  // driven 5 cm of the 10: still the tracker
+  in.pose.x += 0.05;  // driven 5 cm of the 10 (towards the wall): still the tracker
   EXPECT_DOUBLE_EQ(ctrl.compute(in).command.v, 0.1);
   in.time = 1.1;
-  in.pose.x -= 0.06;  // 11 cm: the policy drives again, and is refused again
+  in.pose.x += 0.06;  // 11 cm: the policy drives again, and is refused again
   out = ctrl.compute(in);
   EXPECT_FALSE(ctrl.handing_over());
   EXPECT_EQ(out.status, ControlOutput::Status::Blocked);
