@@ -76,7 +76,10 @@ TEST(NarrowPassages, DoorsFromHalfAMetreArePassableWithTheTd3Controller) {
 // entered by either controller because the frontier across it is shorter than
 // frontier.min_size_m (0.75 m), so no goal is ever placed there (no_frontiers at 67 %).
 // With frontier.min_passage_m = 0.45 (off by default) the TD3 controller gets through the bend and
-// the classical one stalls in it (goals_exhausted at 75 %).
+// the classical one stalls in it (goals_exhausted at 75 %): the A* path cuts the bend's inner
+// corner 0.23 m from it, where the box turning along the path would bring a corner (0.208 m from
+// the centre, plus the 0.02 m contact margin) onto the wall, so every command is refused while the
+// robot already faces the carrot. Turning in the middle of the bend would pass.
 TEST(NarrowPassages, DISABLED_ACorridorWithABendIsPassableWithBothControllers) {
   const OccupancyGrid world = bend_world();
   expect_far_room_counts(world, {6.5, 5.0});
