@@ -468,8 +468,8 @@ TEST_F(ControllerFixture, NeverSwingsTheBoxCornersIntoAWall) {
   EXPECT_GE(min_box, 0.02);
 }
 
-TEST_F(ControllerFixture, SafetyFilterStopsADriveIntoALethalCell) {
-  // A wall 0.35 m ahead of the robot centre; the actor drives straight at full speed.
+// 11 x 5 cells of 5 cm, free but for a lethal wall column whose face is at x = 0.5.
+Costmap wall_at_half_a_metre() {
   const OccupancyGrid grid = grid_from_ascii(
       "..........#\n"
       "..........#\n"
@@ -481,6 +481,12 @@ TEST_F(ControllerFixture, SafetyFilterStopsADriveIntoALethalCell) {
   for (int y = 0; y < grid.height(); ++y)
     for (int x = 0; x < grid.width(); ++x)
       if (grid.is_occupied({x, y})) cm.at({x, y}) = Costmap::kLethal;
+  return cm;
+}
+
+TEST_F(ControllerFixture, SafetyFilterStopsADriveIntoALethalCell) {
+  // A wall 0.35 m ahead of the robot centre; the actor drives straight at full speed.
+  const Costmap cm = wall_at_half_a_metre();
   Td3Controller ctrl = make();
   ctrl.set_path({Vec2(0.175, 0.125), Vec2(3.0, 0.125)});  // goal straight ahead: omega ~ 0
   ControlInput in;
@@ -514,17 +520,7 @@ struct FixedTracker : Controller {
 TEST_F(ControllerFixture, TheFallbackTrackerDrivesWhereTheFilterKeepsRefusingThePolicy) {
   // The actor drives straight at a wall 0.325 m ahead: the filter refuses it at every step, and the
   // turn it sends instead (omega ~ 0) goes nowhere.
-  const OccupancyGrid grid = grid_from_ascii(
-      "..........#\n"
-      "..........#\n"
-      "..........#\n"
-      "..........#\n"
-      "..........#\n",
-      0.05);
-  Costmap cm(grid.geometry, 0);
-  for (int y = 0; y < grid.height(); ++y)
-    for (int x = 0; x < grid.width(); ++x)
-      if (grid.is_occupied({x, y})) cm.at({x, y}) = Costmap::kLethal;
+  const Costmap cm = wall_at_half_a_metre();
   Td3ControllerConfig c;
   c.handover_after_s = 1.0;
   c.handover_distance = 0.1;
