@@ -120,6 +120,10 @@ void Td3Controller::reset() {
   handovers_ = 0;
 }
 
+std::int64_t Td3Controller::action_bucket(double time) const {
+  return static_cast<std::int64_t>(std::floor(time / config_.action_period + 1e-6));
+}
+
 ControlOutput Td3Controller::fallback_step(const ControlInput& in) {
   const Vec2 robot = in.pose.position();
   handover_travel_ += (robot - last_position_).norm();
@@ -140,7 +144,7 @@ ControlOutput Td3Controller::fallback_step(const ControlInput& in) {
   }
   // The tracker does not shield itself against moving obstacles; this controller promises to.
   if (config_.dynamic_shield.enabled) {
-    const auto bucket = static_cast<std::int64_t>(std::floor(in.time / config_.action_period + 1e-6));
+    const auto bucket = action_bucket(in.time);
     if (bucket != last_bucket_) {
       last_bucket_ = bucket;
       shield_.observe(*in.scan, in.pose, in.time);
@@ -171,7 +175,7 @@ ControlOutput Td3Controller::compute(const ControlInput& in) {
     if (handing_over_ || out.status == ControlOutput::Status::GoalReached) return out;
   }
   // Act once per scan period, on the first control step after a scan, as the policy was trained.
-  const auto bucket = static_cast<std::int64_t>(std::floor(in.time / config_.action_period + 1e-6));
+  const auto bucket = action_bucket(in.time);
   if (bucket != last_bucket_) {
     last_bucket_ = bucket;
     last_goal_ = choose_goal(robot, in.costmap);

@@ -54,6 +54,20 @@ WallContact wall_contact(const OccupancyGrid& grid, const std::vector<Cell>& cel
   return contact;
 }
 
+// A cluster that mostly hugs walls is a wall's inside, unless its cells away from any wall alone
+// make a frontier of the minimum size: a real frontier that a run along a wall's face has joined (a
+// corridor's far end seen down the corridor, whose faces grazing rays cleared). A frontier between
+// two walls has two touching cells at each end, so of one just min_size_m long, min_size_m less four
+// cells is open.
+bool wall_interior(const OccupancyGrid& grid, const std::vector<Cell>& cells, const FrontierConfig& config) {
+  if (config.max_wall_contact_fraction >= 1.0) return false;
+  const double res = grid.geometry.resolution;
+  const WallContact contact = wall_contact(grid, cells);
+  const double open_needed = std::max(config.min_size_m - 4.0 * res, res);
+  return contact.fraction() > config.max_wall_contact_fraction &&
+         static_cast<double>(contact.open) * res < open_needed - 1e-9;
+}
+
 bool touches_occupied(const OccupancyGrid& grid, Cell c) {
   for (int dy = -1; dy <= 1; ++dy)
     for (int dx = -1; dx <= 1; ++dx) {
@@ -145,18 +159,7 @@ const std::vector<Frontier>& FrontierDetector::cluster(const OccupancyGrid& grid
     if (length < config_.min_size_m &&
         !(config_.min_passage_m > 0.0 && length >= config_.min_passage_m && spans_passage(grid, queue_)))
       continue;
-    if (config_.max_wall_contact_fraction < 1.0) {
-      // A cluster that mostly hugs walls is a wall's inside, unless its cells away from any wall
-      // alone make a frontier of the minimum size: a real frontier that a run along a wall's face
-      // has joined (a corridor's far end seen down the corridor, whose faces grazing rays cleared).
-      // A frontier between two walls has two touching cells at each end, so of one just
-      // min_size_m long, min_size_m less four cells is open.
-      const WallContact contact = wall_contact(grid, queue_);
-      const double open_needed = std::max(config_.min_size_m - 4.0 * g.resolution, g.resolution);
-      if (contact.fraction() > config_.max_wall_contact_fraction &&
-          static_cast<double>(contact.open) * g.resolution < open_needed - 1e-9)
-        continue;
-    }
+    if (wall_interior(grid, queue_, config_)) continue;
     Frontier f;
     const double count = static_cast<double>(queue_.size());
     // Mean of the cell centres, from integer sums (exact for any realistic cluster).

@@ -36,13 +36,9 @@ void for_each_beam(const LaserScan& scan, const Pose2& pose, double hit_extensio
     c = next_c;
     if (std::isnan(r) || r < scan.range_min) continue;
     if (std::isfinite(r) && r <= range_max) {
+      // free_range + 0.0 is free_range exactly: with no offset both points are the same bits.
       const double free_range = static_cast<double>(r) + hit_extension;
-      const Vec2 free_end(origin + free_range * dir);
-      if (hit_offset == 0.0) {
-        on_beam(free_end, free_end, true, beam);
-      } else {
-        on_beam(Vec2(origin + (free_range + hit_offset) * dir), free_end, true, beam);
-      }
+      on_beam(Vec2(origin + (free_range + hit_offset) * dir), Vec2(origin + free_range * dir), true, beam);
     } else if (std::isfinite(range_max) && range_max > 0.0) {
       const Vec2 end(origin + range_max * dir);
       on_beam(end, end, false, beam);

@@ -148,6 +148,8 @@ class Td3Controller : public Controller {
   std::int64_t handovers_ = 0;
 
   ControlOutput fallback_step(const ControlInput& in);
+  /// The action period `time` falls in: the policy acts once per period.
+  std::int64_t action_bucket(double time) const;
 };
 
 }  // namespace fhdrl
