@@ -29,6 +29,9 @@ void MovedObstacleEraser::observe(const LaserScan& scan, const Pose2& sensor_pos
   if (!config_.enabled) return;
   tracker_.update(scan, sensor_pose, time);
   last_scan_time_ = time;
+  hit_cells(scan, sensor_pose, geometry_, mapping_, hit_cell_);
+  const OccupancyGrid& map = mapper.grid();
+  const std::vector<std::int64_t>& track_of = tracker_.beam_tracks();
   for (const TrackedObstacle& t : tracker_.tracks()) {
     const auto id = static_cast<std::size_t>(t.id);
     if (id >= tracks_.size()) tracks_.resize(id + 1);
@@ -36,16 +39,19 @@ void MovedObstacleEraser::observe(const LaserScan& scan, const Pose2& sensor_pos
     if (!state.seen) {
       state.seen = true;
       state.first = t.position;
+      for (std::size_t beam = 0; beam < track_of.size() && beam < hit_cell_.size(); ++beam)
+        if (track_of[beam] == t.id && hit_cell_[beam] >= 0) state.first_cells.push_back(static_cast<std::size_t>(hit_cell_[beam]));
     }
     const double travelled = (t.position - state.first).norm();
-    state.moving = state.moving || (tracker_.is_moving(t) && travelled >= std::max(0.2, 2.0 * t.radius));
+    if (!state.moving && tracker_.is_moving(t) && travelled >= std::max(0.2, 2.0 * t.radius) &&
+        vacated(state.first_cells, map)) {
+      state.moving = true;
+      state.first_cells = {};
+    }
     saw_motion_ = saw_motion_ || state.moving;
     state.trusted = state.trusted || t.age >= tracker_.config().min_age;
     state.last_alive = time;
   }
-  hit_cells(scan, sensor_pose, geometry_, mapping_, hit_cell_);
-  const OccupancyGrid& map = mapper.grid();
-  const std::vector<std::int64_t>& track_of = tracker_.beam_tracks();
   for (std::size_t beam = 0; beam < hit_cell_.size(); ++beam) {
     if (hit_cell_[beam] < 0) continue;
     const auto i = static_cast<std::size_t>(hit_cell_[beam]);
@@ -81,6 +87,15 @@ void MovedObstacleEraser::observe(const LaserScan& scan, const Pose2& sensor_pos
       listed_.push_back(i);
     }
   }
+}
+
+bool MovedObstacleEraser::vacated(const std::vector<std::size_t>& cells, const OccupancyGrid& map) {
+  int free = 0, occupied = 0;
+  for (const std::size_t i : cells) {
+    free += map.data[i] == OccupancyGrid::kFree;
+    occupied += map.data[i] == OccupancyGrid::kOccupied;
+  }
+  return free >= 2 && free > occupied;
 }
 
 std::vector<std::pair<Cell, CellState>> MovedObstacleEraser::take_back(double time, const OccupancyGrid& map) {

@@ -74,31 +74,72 @@ LaserScan only_hits(LaserScan s) {
   return s;
 }
 
-// A 0.3 m disc walks at 0.2 m/s across the lidar's view at 2 m.
+// Bearing of `p` from kSensor, radians.
+double bearing_of(const Vec2& p) { return std::atan2(p.y() - kSensor.y, p.x() - kSensor.x); }
+
+// A 0.3 m disc walks at 0.2 m/s across the lidar's view at 2 m. After the first scan only the
+// beams that hit the disc, and those toward where it was first seen, give a reading: nothing
+// clears the cells it marked on its way, but the place it started from is seen empty.
 TEST(MovedObstacleEraser, TakesBackTheMarksOfATrackThatMoves) {
   Rig rig;
-  const Vec2 first(3.0, 2.4);
+  const Vec2 first(3.0, 2.4), halfway(3.0, 2.68);
+  const double b = bearing_of(first), spread = 0.1;  // the disc spans +-0.072 rad there
   double t = 0.0;
   for (int k = 0; k <= 20; ++k, t += 0.2) {
     const LaserScan s = scan_of({{first + Vec2(0.0, 0.04 * k), 0.15}});
-    rig.see(k == 0 ? s : only_hits(s), t);
+    LaserScan seen = only_hits(s);
+    for (std::size_t i = 0; i < s.size(); ++i)
+      if (std::abs(s.angle(i) - b) < spread) seen.ranges[i] = s.ranges[i];
+    rig.see(k == 0 ? s : seen, t);
   }
   t -= 0.2;
-  ASSERT_GT(rig.occupied_near(first, 0.2), 0) << "its first marks are still on the map (nothing cleared them)";
+  ASSERT_EQ(rig.occupied_near(first, 0.1), 0) << "the beams through its first place cleared it";
+  ASSERT_GT(rig.occupied_near(halfway, 0.12), 0) << "its marks halfway are still on the map (nothing cleared them)";
   EXPECT_GT(rig.eraser.moving_marks(rig.mapper->grid()), 0);
   const auto back = rig.eraser.take_back(t, rig.mapper->grid());
   ASSERT_FALSE(back.empty());
-  int unknown = 0;
-  for (const auto& [c, state] : back) {
-    EXPECT_NE(state, CellState::Occupied);
-    unknown += state == CellState::Unknown;
-  }
-  EXPECT_GT(unknown, 0) << "the first marks fell on cells never seen before";
+  for (const auto& [c, state] : back)
+    EXPECT_EQ(state, CellState::Free) << "the first scan saw every cell on its way free, and that is what it was before";
   rig.mapper->reset_cells(back);
-  EXPECT_EQ(rig.occupied_near(first, 0.2), 0);
+  EXPECT_EQ(rig.occupied_near(halfway, 0.12), 0);
   EXPECT_GT(rig.occupied_near(first + Vec2(0.0, 0.8), 0.2), 0) << "where it is now (hit this scan) stays";
   EXPECT_TRUE(rig.eraser.take_back(t, rig.mapper->grid()).empty()) << "each cell is returned once";
   EXPECT_TRUE(rig.eraser.saw_motion());
+}
+
+// A blob the tracker sees moving (its centre slides 0.03 m a scan along x = 3) whose first place
+// keeps returning: clutter whose visible part wanders with the viewpoint, not a thing that moved.
+// The same scans with that place seen empty are motion.
+bool saw_motion_in_sliding_blob(bool first_place_returns, bool& tracker_saw_it_moving) {
+  Rig rig;
+  const std::vector<Disc> start = {{{3.0, 2.0}, 0.03}, {{3.0, 2.06}, 0.03}};
+  const double lo = bearing_of({3.0, 1.95}), hi = bearing_of({3.0, 2.11});  // the first place's beams
+  tracker_saw_it_moving = false;
+  double t = 0.0;
+  for (int k = 0; k <= 20; ++k, t += 0.2) {
+    std::vector<Disc> discs = {{{3.0, 2.0 + 0.03 * k}, 0.03}, {{3.0, 2.06 + 0.03 * k}, 0.03}};
+    // Once the blob is more than segment_gap (0.15 m) from its first place, that place is a
+    // separate piece (or empty); until then the beams there that miss the blob read nothing.
+    const bool apart = 1.97 + 0.03 * k - 2.09 > 0.16;
+    if (apart && first_place_returns) discs.insert(discs.end(), start.begin(), start.end());
+    LaserScan s = scan_of(discs);
+    for (std::size_t i = 0; i < s.size(); ++i)
+      if (k > 0 && !apart && s.angle(i) > lo && s.angle(i) < hi && !std::isfinite(s.ranges[i]))
+        s.ranges[i] = std::numeric_limits<float>::quiet_NaN();
+    rig.see(s, t);
+    for (const TrackedObstacle& track : rig.eraser.tracker().tracks())
+      if (rig.eraser.tracker().is_moving(track) && track.position.y() > 2.3 && track.age > 10)
+        tracker_saw_it_moving = true;
+  }
+  return rig.eraser.saw_motion();
+}
+
+TEST(MovedObstacleEraser, ABlobWhoseFirstPlaceStillReturnsHasNotMoved) {
+  bool tracked_moving = false;
+  EXPECT_FALSE(saw_motion_in_sliding_blob(true, tracked_moving));
+  ASSERT_TRUE(tracked_moving) << "the tracker's own test passes: only the first place tells";
+  EXPECT_TRUE(saw_motion_in_sliding_blob(false, tracked_moving));
+  ASSERT_TRUE(tracked_moving);
 }
 
 TEST(MovedObstacleEraser, KeepsAStandingBlobAndWalls) {

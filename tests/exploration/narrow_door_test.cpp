@@ -79,7 +79,14 @@ TEST(NarrowPassages, DoorsFromHalfAMetreArePassableWithTheTd3Controller) {
 // the classical one stalls in it (goals_exhausted at 75 %): the A* path cuts the bend's inner
 // corner 0.23 m from it, where the box turning along the path would bring a corner (0.208 m from
 // the centre, plus the 0.02 m contact margin) onto the wall, so every command is refused while the
-// robot already faces the carrot. Turning in the middle of the bend would pass.
+// robot already faces the carrot. Turning in the middle of the bend would pass. Measured in session
+// 9 (the robot wedged at 0.234 m from the corner, yaw 0.66): the arc is not the only thing that
+// stops it. The lidar stop band (scan_blocks_motion: |y| <= collision.robot_radius, 0.21 m, where
+// the box is 0.153 m wide a side) and the centre's inscribed cell forbid any forward motion, and
+// the back-up recovery's band forbids reversing, so no recovery frees it; replanning from there
+// with a wider berth (planner.cost_weight 10) does not help either. With cost_weight 10 from the
+// first plan, the classical run completes (100 %), so a path that keeps its berth in tight bends
+// is the likely fix, at the price of longer paths elsewhere.
 TEST(NarrowPassages, DISABLED_ACorridorWithABendIsPassableWithBothControllers) {
   const OccupancyGrid world = bend_world();
   expect_far_room_counts(world, {6.5, 5.0});

@@ -8,9 +8,12 @@
 /// free where it had been seen free, unknown otherwise) once nothing has hit it for forget_after_s,
 /// when the mark is known to come from something that moves:
 ///  - a track of the lidar blob tracker (MovingObstacleTracker) that is seen moving, now or at any
-///    time since it marked the cell, and has moved its own width (at least 0.2 m) from where it was
-///    first seen: the end of a wall seen from a moving robot can pass the tracker's test for a
-///    while, but it does not travel;
+///    time since it marked the cell, has moved its own width (at least 0.2 m) from where it was
+///    first seen, and has left that place empty: most cells its first returns fell on are free on
+///    the map again (later beams passed through them). The end of a wall seen from a moving robot
+///    can pass the tracker's test for a while, but it does not travel; a cluster of small static
+///    things (clutter, the speckles of a scanned map) is a blob whose centre wanders with the
+///    viewpoint, but no beam ever passes through the cells its returns came from;
 ///  - a track that was lost before the tracker could trust its velocity (seen for fewer than
 ///    tracker.min_age scans, typically at the edge of the lidar's range or through a door): what it
 ///    marked is unconfirmed, and goes back to being unseen until the robot looks again;
@@ -92,9 +95,10 @@ class MovedObstacleEraser {
     void drop() { *this = Mark{kNone, 0.0, CellState::Unknown, false, checked}; }
   };
   struct TrackState {
-    bool moving = false;   // seen moving at some time (and moved its own width from where it was first seen)
+    bool moving = false;   // seen moving at some time (moved its own width from where it was first seen, and left it empty)
     bool seen = false;
     Vec2 first{0.0, 0.0};  // where it was first seen
+    std::vector<std::size_t> first_cells;  // the cells its blob's returns fell on in that scan
     bool trusted = false;  // lived min_age scans (its velocity could be trusted)
     double last_alive = 0.0;
   };
@@ -106,6 +110,9 @@ class MovedObstacleEraser {
     const TrackState& s = tracks_[static_cast<std::size_t>(track)];
     return s.moving || (!s.trusted && s.last_alive < last_scan_time_);
   }
+
+  // Whether most of `cells` that the map knows are free there (at least two): emptied by later beams.
+  static bool vacated(const std::vector<std::size_t>& cells, const OccupancyGrid& map);
 
   GridGeometry geometry_;
   MapperConfig mapping_;
