@@ -83,7 +83,7 @@ TEST(NarrowPassages, DoorsFromHalfAMetreArePassableWithTheTd3Controller) {
 // 9 (the robot wedged at 0.234 m from the corner, yaw 0.66): the arc is not the only thing that
 // stops it. The lidar stop band (scan_blocks_motion: |y| <= collision.robot_radius, 0.21 m, where
 // the box is 0.153 m wide a side) and the centre's inscribed cell forbid any forward motion, and
-// the back-up recovery's band forbids reversing, so no recovery frees it; replanning from there
+// none of its 7 recoveries moved it (the back-up checks the same 0.21 m band); replanning from there
 // with a wider berth (planner.cost_weight 10) does not help either. With cost_weight 10 from the
 // first plan, the classical run completes (100 %), so a path that keeps its berth in tight bends
 // is the likely fix, at the price of longer paths elsewhere.
