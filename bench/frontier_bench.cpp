@@ -2,11 +2,18 @@
 #include <fhdrl/core/rng.hpp>
 #include <fhdrl/frontier/frontier_cells.hpp>
 #include <fhdrl/frontier/frontier_detector.hpp>
+#include <fhdrl/frontier/incremental_frontiers.hpp>
+#include <fhdrl/mapping/log_odds_mapper.hpp>
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <memory>
+#include <map>
 #include <numeric>
+
+#include "../tests/mapping/scan_fixture.hpp"
 
 namespace {
 
@@ -43,8 +50,10 @@ OccupancyGrid room_world(int n, std::uint64_t seed) {
 }
 
 const OccupancyGrid& world(int n) {
-  static const OccupancyGrid g = room_world(n, 42);  // one size is benchmarked; built once
-  return g;
+  static std::map<int, OccupancyGrid> worlds;  // built once per size
+  auto it = worlds.find(n);
+  if (it == worlds.end()) it = worlds.emplace(n, room_world(n, 42)).first;
+  return it->second;
 }
 
 void BM_GridPass(benchmark::State& state) {
@@ -55,7 +64,7 @@ void BM_GridPass(benchmark::State& state) {
   }
   state.SetBytesProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(grid.data.size()));
 }
-BENCHMARK(BM_GridPass)->Arg(2000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_GridPass)->Arg(500)->Arg(2000)->Unit(benchmark::kMicrosecond);
 
 void BM_FrontierCells(benchmark::State& state) {
   const OccupancyGrid& grid = world(static_cast<int>(state.range(0)));
@@ -79,9 +88,64 @@ void BM_FrontierDetect(benchmark::State& state) {
     benchmark::DoNotOptimize(frontiers);
   }
   state.counters["frontiers"] = static_cast<double>(frontiers);
+  state.counters["frontier_cells"] = static_cast<double>(
+      std::count_if(det.mask().begin(), det.mask().end(), [](std::uint8_t v) { return v != 0; }));
   state.SetBytesProcessed(static_cast<int64_t>(state.iterations()) * static_cast<int64_t>(grid.data.size()));
 }
-BENCHMARK(BM_FrontierDetect)->Arg(2000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_FrontierDetect)->Arg(500)->Arg(2000)->Unit(benchmark::kMicrosecond);
+
+// A robot exploring the same lattice of rooms, every room known to the world (the unknown rooms
+// and pockets of room_world made free, so walls and doors stay): 360-beam, 3.5 m scans taken along
+// the longest path from the centre, about 5 cm apart (one scan of a robot at 0.25 m/s and 5 Hz).
+struct ScanSequence {
+  OccupancyGrid truth;
+  std::vector<Pose2> poses;
+  std::vector<LaserScan> scans;
+};
+
+const ScanSequence& scan_sequence(int n) {
+  static const ScanSequence s = [n] {
+    ScanSequence seq;
+    seq.truth = room_world(n, 42);
+    for (auto& v : seq.truth.data)
+      if (v == OccupancyGrid::kUnknown) v = OccupancyGrid::kFree;
+    seq.poses = test::path_poses(seq.truth, 4000, 3);
+    seq.poses.resize(std::min<std::size_t>(seq.poses.size(), 1500));
+    for (const Pose2& p : seq.poses) seq.scans.push_back(test::simulate_scan(seq.truth, p, 360, 3.5));
+    return seq;
+  }();
+  return s;
+}
+
+// IncrementalFrontierDetector::update() after one scan, from the mapper's changed rectangle, on an
+// n x n grid: the scans of scan_sequence() integrated one by one into a log-odds map (not timed),
+// the frontiers updated after each (timed). Restarts from an unknown map after the last scan.
+void BM_FrontierUpdate(benchmark::State& state) {
+  const ScanSequence& seq = scan_sequence(static_cast<int>(state.range(0)));
+  const GridGeometry& g = seq.truth.geometry;
+  std::unique_ptr<LogOddsMapper> mapper;
+  IncrementalFrontierDetector incremental;
+  std::size_t k = seq.scans.size();
+  double changed_cells = 0.0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    if (k == seq.scans.size()) {
+      mapper = std::make_unique<LogOddsMapper>(g);
+      incremental.reset(mapper->grid());
+      k = 0;
+    }
+    mapper->integrate(seq.scans[k], seq.poses[k]);
+    const CellRect changed = mapper->last_changed();
+    changed_cells += static_cast<double>(changed.empty() ? 0 : (changed.x1 - changed.x0) * (changed.y1 - changed.y0));
+    ++k;
+    state.ResumeTiming();
+    incremental.update(mapper->grid(), changed);
+    benchmark::DoNotOptimize(incremental.size());
+  }
+  state.counters["frontiers"] = static_cast<double>(incremental.size());
+  state.counters["rect_cells"] = changed_cells / static_cast<double>(state.iterations());
+}
+BENCHMARK(BM_FrontierUpdate)->Arg(2000)->Unit(benchmark::kMicrosecond);
 
 // Full detect(): clustering plus the path-distance field from the robot and the goal points.
 void BM_FrontierGoals(benchmark::State& state) {

@@ -34,9 +34,8 @@ inline std::uint8_t frontier_at(const std::int8_t* row, const std::int8_t* up, c
   return u ? 1 : 0;
 }
 
-}  // namespace
-
-void detect_frontier_cells(const OccupancyGrid& grid, const CellRect& region, std::vector<std::uint8_t>& mask) {
+// The scan, appending the frontier cells found to *cells (row-major order) when cells is not null.
+void scan(const OccupancyGrid& grid, const CellRect& region, std::vector<std::uint8_t>& mask, std::vector<Cell>* cells) {
   const GridGeometry& g = grid.geometry;
   assert(mask.size() == g.size());
   assert(grid.data.size() == g.size());
@@ -52,7 +51,13 @@ void detect_frontier_cells(const OccupancyGrid& grid, const CellRect& region, st
     const std::int8_t* up = y + 1 < h ? row + w : nullptr;
     const std::int8_t* down = y > 0 ? row - w : nullptr;
     std::uint8_t* out = mask.data() + static_cast<std::size_t>(y) * w;
-    if (r.x0 == 0) out[0] = frontier_at(row, up, down, 0, w);
+    const auto keep = [&](int x) {
+      if (cells != nullptr && out[x] != 0) cells->push_back(Cell{x, y});
+    };
+    if (r.x0 == 0) {
+      out[0] = frontier_at(row, up, down, 0, w);
+      keep(0);
+    }
     // A missing row above/below is replaced by the row itself: a cell that is free is not unknown,
     // so it adds nothing, and a cell that is not free is rejected anyway.
     const std::int8_t* up_or_row = up != nullptr ? up : row;
@@ -65,10 +70,36 @@ void detect_frontier_cells(const OccupancyGrid& grid, const CellRect& region, st
           (load8(row + x - 1) | load8(row + x + 1) | load8(up_or_row + x) | load8(down_or_row + x)) & kHigh;
       const std::uint64_t hit = (unk & ~not_free) >> 7;
       std::memcpy(out + x, &hit, sizeof hit);
+      if (cells != nullptr)
+        for (std::uint64_t bits = hit; bits != 0; bits &= bits - 1)
+          cells->push_back(Cell{x + (__builtin_ctzll(bits) >> 3), y});
     }
-    for (; x < xi1; ++x) out[x] = frontier_at(row, up, down, x, w);
-    if (r.x1 == w && w > 1) out[w - 1] = frontier_at(row, up, down, w - 1, w);
+    for (; x < xi1; ++x) {
+      out[x] = frontier_at(row, up, down, x, w);
+      keep(x);
+    }
+    if (r.x1 == w && w > 1) {
+      out[w - 1] = frontier_at(row, up, down, w - 1, w);
+      keep(w - 1);
+    }
   }
+}
+
+}  // namespace
+
+void detect_frontier_cells(const OccupancyGrid& grid, const CellRect& region, std::vector<std::uint8_t>& mask) {
+  scan(grid, region, mask, nullptr);
+}
+
+void detect_frontier_cells(const OccupancyGrid& grid, const CellRect& region, std::vector<std::uint8_t>& mask,
+                           std::vector<Cell>& cells) {
+  scan(grid, region, mask, &cells);
+}
+
+void detect_frontier_cells(const OccupancyGrid& grid, std::vector<std::uint8_t>& mask, std::vector<Cell>& cells) {
+  mask.resize(grid.geometry.size());
+  cells.clear();
+  scan(grid, grid.geometry.bounds(), mask, &cells);
 }
 
 void detect_frontier_cells(const OccupancyGrid& grid, std::vector<std::uint8_t>& mask) {

@@ -4,6 +4,8 @@
 #include <fhdrl/core/grid_line.hpp>
 #include <fhdrl/frontier/frontier_cells.hpp>
 
+#include "frontier/cluster_filters.hpp"
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -24,6 +26,7 @@ void FrontierConfig::validate() const {
           min_passage_m);
 }
 
+namespace frontier_detail {
 namespace {
 
 // How many of a cluster's cells have an occupied cell at most two cells away. Grazing lidar rays
@@ -39,18 +42,48 @@ struct WallContact {
   }
 };
 
-WallContact wall_contact(const OccupancyGrid& grid, const std::vector<Cell>& cells) {
+// SWAR over 8 grid bytes (little-endian: byte k is the cell k columns right of the first). A byte
+// is occupied when it is non-negative and at least kOccupiedThreshold: top bit clear and
+// (b & 0x7F) + (128 - 65) carrying into the top bit, which cannot spill into the next byte.
+constexpr std::uint64_t kHigh = 0x8080808080808080ULL;
+constexpr std::uint64_t kLow7 = 0x7F7F7F7F7F7F7F7FULL;
+constexpr std::uint64_t kOccupiedBias =
+    0x0101010101010101ULL * static_cast<std::uint64_t>(128 - OccupancyGrid::kOccupiedThreshold);
+constexpr std::uint64_t kFiveBytes = 0x000000FFFFFFFFFFULL;
+
+inline std::uint64_t occupied_bytes(const std::int8_t* p) {
+  std::uint64_t w;
+  std::memcpy(&w, p, sizeof w);
+  return ((w & kLow7) + kOccupiedBias) & ~w & kHigh;
+}
+
+}  // namespace
+
+bool occupied_within_two(const OccupancyGrid& grid, Cell c) {
   const GridGeometry& g = grid.geometry;
-  WallContact contact;
-  for (const Cell& c : cells) {
-    bool touch = false;
-    for (int dy = -2; dy <= 2 && !touch; ++dy)
-      for (int dx = -2; dx <= 2 && !touch; ++dx) {
-        const Cell n{c.x + dx, c.y + dy};
-        touch = g.contains(n) && grid.is_occupied(n);
-      }
-    (touch ? contact.touching : contact.open) += 1;
+  if (c.x >= 2 && c.x + 6 <= g.width && c.y >= 2 && c.y + 2 < g.height) {
+    // The 5 x 5 block as five 5-byte row windows; the 8-byte loads stay inside the grid because
+    // x + 5 < width.
+    const std::ptrdiff_t w = g.width;
+    const std::int8_t* p = grid.data.data() + (c.y - 2) * w + (c.x - 2);
+    const std::uint64_t any = occupied_bytes(p) | occupied_bytes(p + w) | occupied_bytes(p + 2 * w) |
+                              occupied_bytes(p + 3 * w) | occupied_bytes(p + 4 * w);
+    return (any & kFiveBytes) != 0;
   }
+  for (int dy = -2; dy <= 2; ++dy)
+    for (int dx = -2; dx <= 2; ++dx) {
+      const Cell n{c.x + dx, c.y + dy};
+      if (g.contains(n) && grid.is_occupied(n)) return true;
+    }
+  return false;
+}
+
+namespace {
+
+WallContact wall_contact(const GridGeometry& g, const std::uint8_t* mask, const std::vector<Cell>& cells) {
+  WallContact contact;
+  for (const Cell& c : cells) contact.touching += (mask[g.index(c)] & kNearWallFlag) != 0 ? 1 : 0;
+  contact.open = cells.size() - contact.touching;
   return contact;
 }
 
@@ -59,10 +92,11 @@ WallContact wall_contact(const OccupancyGrid& grid, const std::vector<Cell>& cel
 // corridor's far end seen down the corridor, whose faces grazing rays cleared). A frontier between
 // two walls has two touching cells at each end, so of one just min_size_m long, min_size_m less four
 // cells is open.
-bool wall_interior(const OccupancyGrid& grid, const std::vector<Cell>& cells, const FrontierConfig& config) {
+bool wall_interior(const GridGeometry& g, const std::uint8_t* mask, const std::vector<Cell>& cells,
+                   const FrontierConfig& config) {
   if (config.max_wall_contact_fraction >= 1.0) return false;
-  const double res = grid.geometry.resolution;
-  const WallContact contact = wall_contact(grid, cells);
+  const double res = g.resolution;
+  const WallContact contact = wall_contact(g, mask, cells);
   const double open_needed = std::max(config.min_size_m - 4.0 * res, res);
   return contact.fraction() > config.max_wall_contact_fraction &&
          static_cast<double>(contact.open) * res < open_needed - 1e-9;
@@ -96,6 +130,39 @@ bool spans_passage(const OccupancyGrid& grid, const std::vector<Cell>& cells) {
   return ends >= 0.8 * static_cast<double>(cells.size()) && touches_occupied(grid, a) && touches_occupied(grid, b);
 }
 
+}  // namespace
+
+std::optional<Frontier> make_frontier(const OccupancyGrid& grid, const std::vector<Cell>& cells, long sum_x,
+                                      long sum_y, const std::uint8_t* flags, const FrontierConfig& config) {
+  const GridGeometry& g = grid.geometry;
+  const double length = static_cast<double>(cells.size()) * g.resolution;
+  if (length < config.min_size_m &&
+      !(config.min_passage_m > 0.0 && length >= config.min_passage_m && spans_passage(grid, cells)))
+    return std::nullopt;
+  if (wall_interior(g, flags, cells, config)) return std::nullopt;
+  Frontier f;
+  const double count = static_cast<double>(cells.size());
+  // Mean of the cell centres, from integer sums (exact for any realistic cluster).
+  f.centroid = g.center({0, 0}) + g.resolution * Vec2(static_cast<double>(sum_x) / count,
+                                                      static_cast<double>(sum_y) / count);
+  f.cells = cells;
+  double best = -1.0;
+  for (const Cell& c : f.cells) {
+    const double d2 = (g.center(c) - f.centroid).squaredNorm();
+    if (d2 > best) {
+      best = d2;
+      f.farthest = g.center(c);
+    }
+  }
+  f.radius_m = std::sqrt(best);
+  f.length_m = length;
+  return f;
+}
+
+}  // namespace frontier_detail
+
+namespace {
+
 // Whether the straight line between two cells crosses no lethal or unknown cell (Bresenham). A goal
 // point must see its frontier: the nearest reachable cell to a frontier can lie on the far side of
 // a wall, reachable only by a long detour, and the frontier is never seen from there.
@@ -110,73 +177,65 @@ bool in_sight(const Costmap& costmap, Cell a, Cell b) {
 
 const std::vector<Frontier>& FrontierDetector::cluster(const OccupancyGrid& grid) {
   const GridGeometry& g = grid.geometry;
-  detect_frontier_cells(grid, mask_);
+  detect_frontier_cells(grid, mask_, cells_);
   frontiers_.clear();
   const int w = g.width;
   const int h = g.height;
-  const std::size_t n = g.size();
   std::uint8_t* m = mask_.data();
-  constexpr std::uint8_t kVisited = 2;
-  std::size_t i = 0;
-  while (i < n) {
-    // Skip empty stretches a word at a time: most of a map holds no frontier cell.
-    if (i + 8 <= n) {
-      std::uint64_t word;
-      std::memcpy(&word, m + i, sizeof word);
-      if (word == 0) {
-        i += 8;
-        continue;
-      }
-    }
-    if (m[i] != 1) {
-      ++i;
-      continue;
-    }
+  // Frontier cells near an occupied cell, for the wall filter; tested in row-major order, where the
+  // five grid rows around a cell stream through the cache (a cluster's cells in search order would
+  // jump between rows).
+  if (config_.max_wall_contact_fraction < 1.0)
+    for (const Cell& c : cells_)
+      if (frontier_detail::occupied_within_two(grid, c)) m[g.index(c)] |= frontier_detail::kNearWallFlag;
+  // Each cell not yet visited seeds a cluster, in row-major order.
+  for (const Cell& seed : cells_) {
+    const std::size_t i = g.index(seed);
+    if ((m[i] & 3) != 1) continue;
     // BFS over 8-neighbours; the queue ends up holding exactly the cluster's cells. It stores cells,
     // not indices, so no division is needed per visited cell.
-    queue_.clear();
-    queue_.push_back(g.cell(i));
-    m[i] = kVisited;
+    queue_.resize(std::max<std::size_t>(queue_.size(), 16));
+    queue_[0] = seed;
+    std::size_t tail = 1;
+    ++m[i];
     long sum_x = 0, sum_y = 0;
-    for (std::size_t head = 0; head < queue_.size(); ++head) {
+    for (std::size_t head = 0; head < tail; ++head) {
       const Cell c = queue_[head];
       sum_x += c.x;
       sum_y += c.y;
+      if (queue_.size() < tail + 9) queue_.resize(2 * queue_.size());
+      Cell* const q = queue_.data();
+      if (c.x > 0 && c.x + 2 < w && c.y > 0 && c.y + 1 < h) {
+        // Away from the edges: the three neighbours of a row read as one 4-byte word (the fourth
+        // byte, x + 2, lies in the row), their "unvisited" flags found together, and only those
+        // visited one by one: the same cells in the same order as the test of each neighbour.
+        std::uint8_t* row = m + static_cast<std::size_t>(c.y - 1) * w + (c.x - 1);
+        for (int dy = 0; dy < 3; ++dy, row += w) {
+          std::uint32_t word;
+          std::memcpy(&word, row, sizeof word);
+          const std::uint32_t fresh = word & ~(word >> 1) & 0x00010101u;
+          if (fresh == 0) continue;
+          word += fresh;  // 1 -> 2, 5 -> 6: visited
+          std::memcpy(row, &word, sizeof word);
+          for (std::uint32_t bits = fresh; bits != 0; bits &= bits - 1)
+            q[tail++] = Cell{c.x - 1 + (__builtin_ctz(bits) >> 3), c.y - 1 + dy};
+        }
+        continue;
+      }
       const int ya = std::max(c.y - 1, 0), yb = std::min(c.y + 1, h - 1);
       const int xa = std::max(c.x - 1, 0), xb = std::min(c.x + 1, w - 1);
       for (int ny = ya; ny <= yb; ++ny) {
         std::uint8_t* row = m + static_cast<std::size_t>(ny) * w;
         for (int nx = xa; nx <= xb; ++nx) {
-          if (row[nx] == 1) {
-            row[nx] = kVisited;
-            queue_.push_back({nx, ny});
+          if ((row[nx] & 3) == 1) {
+            ++row[nx];
+            q[tail++] = Cell{nx, ny};
           }
         }
       }
     }
-    ++i;
-    const double length = static_cast<double>(queue_.size()) * g.resolution;
-    if (length < config_.min_size_m &&
-        !(config_.min_passage_m > 0.0 && length >= config_.min_passage_m && spans_passage(grid, queue_)))
-      continue;
-    if (wall_interior(grid, queue_, config_)) continue;
-    Frontier f;
-    const double count = static_cast<double>(queue_.size());
-    // Mean of the cell centres, from integer sums (exact for any realistic cluster).
-    f.centroid = g.center({0, 0}) + g.resolution * Vec2(static_cast<double>(sum_x) / count,
-                                                        static_cast<double>(sum_y) / count);
-    f.cells.assign(queue_.begin(), queue_.end());
-    double best = -1.0;
-    for (const Cell& c : f.cells) {
-      const double d2 = (g.center(c) - f.centroid).squaredNorm();
-      if (d2 > best) {
-        best = d2;
-        f.farthest = g.center(c);
-      }
-    }
-    f.radius_m = std::sqrt(best);
-    f.length_m = length;
-    frontiers_.push_back(std::move(f));
+    queue_.resize(tail);
+    if (auto f = frontier_detail::make_frontier(grid, queue_, sum_x, sum_y, m, config_)) frontiers_.push_back(std::move(*f));
   }
   return frontiers_;
 }

@@ -191,6 +191,81 @@ TEST(FrontierDetector, ClustersAreEightConnectedWithHandComputedGeometry) {
   EXPECT_NEAR(b.radius_m, 0.5, 1e-12);
 }
 
+// Textbook clustering, written for the test: frontier cells by the reference mask, seeds in
+// row-major order, breadth-first over the 8 neighbours (rows bottom to top, columns left to right
+// within each), each neighbour checked with bounds; the same length and wall-contact filters as
+// FrontierConfig documents, with every cell's 5 x 5 neighbourhood checked one cell at a time.
+std::vector<Frontier> reference_clusters(const OccupancyGrid& grid, const FrontierConfig& config) {
+  const GridGeometry& g = grid.geometry;
+  std::vector<std::uint8_t> mask = reference_mask(grid);
+  std::vector<Frontier> out;
+  for (int y0 = 0; y0 < g.height; ++y0)
+    for (int x0 = 0; x0 < g.width; ++x0) {
+      if (mask[g.index({x0, y0})] != 1) continue;
+      std::vector<Cell> cells{{x0, y0}};
+      mask[g.index({x0, y0})] = 2;
+      for (std::size_t head = 0; head < cells.size(); ++head)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const Cell n{cells[head].x + dx, cells[head].y + dy};
+            if (g.contains(n) && mask[g.index(n)] == 1) {
+              mask[g.index(n)] = 2;
+              cells.push_back(n);
+            }
+          }
+      const double length = static_cast<double>(cells.size()) * g.resolution;
+      if (length < config.min_size_m) continue;
+      std::size_t touching = 0;
+      for (const Cell& c : cells) {
+        bool touch = false;
+        for (int dy = -2; dy <= 2; ++dy)
+          for (int dx = -2; dx <= 2; ++dx)
+            {
+            const Cell n{c.x + dx, c.y + dy};
+            touch = touch || (g.contains(n) && grid.is_occupied(n));
+          }
+        touching += touch ? 1 : 0;
+      }
+      const double fraction = static_cast<double>(touching) / static_cast<double>(cells.size());
+      const double open = static_cast<double>(cells.size() - touching) * g.resolution;
+      if (config.max_wall_contact_fraction < 1.0 && fraction > config.max_wall_contact_fraction &&
+          open < std::max(config.min_size_m - 4.0 * g.resolution, g.resolution) - 1e-9)
+        continue;
+      Frontier f;
+      f.cells = cells;
+      f.length_m = length;
+      out.push_back(f);
+    }
+  return out;
+}
+
+TEST(FrontierDetector, ClusteringEqualsATextbookBreadthFirstSearch) {
+  // Random grids, many with large free areas so that clusters are long, and edge rows and columns
+  // everywhere: the detector's cells must come out in the same clusters, in the same order.
+  Rng rng(29);
+  for (int trial = 0; trial < 60; ++trial) {
+    const int w = 1 + static_cast<int>(rng.uniform_int(trial < 30 ? 20 : 90));
+    const int h = 1 + static_cast<int>(rng.uniform_int(trial < 30 ? 20 : 70));
+    OccupancyGrid grid = random_grid(rng, w, h);
+    if (trial % 2 == 1)  // mostly free with sparse unknown and occupied specks: long, branching frontiers
+      for (auto& v : grid.data) {
+        const double u = rng.uniform();
+        v = u < 0.08 ? OccupancyGrid::kUnknown : (u < 0.12 ? OccupancyGrid::kOccupied : OccupancyGrid::kFree);
+      }
+    const FrontierConfig config{trial % 3 == 0 ? 0.0 : 0.15, 1.5, 0.5, trial % 4 == 0 ? 1.0 : 0.5};
+    const std::vector<Frontier> want = reference_clusters(grid, config);
+    FrontierDetector det(config);
+    const std::vector<Frontier>& got = det.cluster(grid);
+    ASSERT_EQ(got.size(), want.size()) << "trial " << trial << " " << w << "x" << h;
+    for (std::size_t k = 0; k < want.size(); ++k) {
+      ASSERT_EQ(got[k].cells.size(), want[k].cells.size()) << "trial " << trial << " cluster " << k;
+      for (std::size_t j = 0; j < want[k].cells.size(); ++j)
+        ASSERT_EQ(got[k].cells[j], want[k].cells[j]) << "trial " << trial << " cluster " << k << " cell " << j;
+      EXPECT_DOUBLE_EQ(got[k].length_m, want[k].length_m);
+    }
+  }
+}
+
 TEST(FrontierDetector, DiagonalNeighboursJoinOneCluster) {
   const OccupancyGrid grid = grid_from_ascii(R"(
     #?###

@@ -22,4 +22,11 @@ void detect_frontier_cells(const OccupancyGrid& grid, const CellRect& region, st
 /// Full-grid scan; resizes mask to grid.geometry.size() (no allocation when it already has that size).
 void detect_frontier_cells(const OccupancyGrid& grid, std::vector<std::uint8_t>& mask);
 
+/// The region scan, also appending the region's frontier cells to cells in row-major order.
+void detect_frontier_cells(const OccupancyGrid& grid, const CellRect& region, std::vector<std::uint8_t>& mask,
+                           std::vector<Cell>& cells);
+
+/// Full-grid scan that also lists the frontier cells in row-major order (cells is cleared first).
+void detect_frontier_cells(const OccupancyGrid& grid, std::vector<std::uint8_t>& mask, std::vector<Cell>& cells);
+
 }  // namespace fhdrl

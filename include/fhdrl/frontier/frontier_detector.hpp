@@ -66,12 +66,14 @@ class FrontierDetector {
   /// The path distance field of the last detect() call.
   const PathDistanceField& path_distances() const { return path_distances_; }
   /// The frontier-cell mask of the last cluster()/detect() call, row-major: nonzero = frontier cell
-  /// (clustering marks visited cells 2 in place instead of keeping a second grid-sized buffer).
+  /// (clustering keeps its per-cell flags in these bytes instead of a second grid-sized buffer:
+  /// visited, and near an occupied cell).
   const std::vector<std::uint8_t>& mask() const { return mask_; }
 
  private:
   FrontierConfig config_;
   std::vector<std::uint8_t> mask_;
+  std::vector<Cell> cells_;  // the frontier cells, row-major
   std::vector<Cell> queue_;
   std::vector<Frontier> frontiers_;
   PathDistanceField path_distances_;
