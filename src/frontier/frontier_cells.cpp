@@ -22,6 +22,28 @@ inline std::uint64_t load8(const std::int8_t* p) {
   return w;
 }
 
+// 16 cells at a time with the compiler's generic vectors (SSE2 on x86-64, NEON on ARM, plain
+// scalar code elsewhere).
+using Bytes16 = std::uint8_t __attribute__((vector_size(16)));
+
+inline Bytes16 load16(const std::int8_t* p) {
+  Bytes16 v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+
+// 1 for every frontier cell of 16 (free, and one of the four neighbours unknown), else 0.
+inline Bytes16 frontier16(const std::int8_t* row, const std::int8_t* up, const std::int8_t* down, int x) {
+  const Bytes16 free = reinterpret_cast<Bytes16>(load16(row + x) < (Bytes16{} + kFreeLimit));
+  const Bytes16 unknown_top = load16(row + x - 1) | load16(row + x + 1) | load16(up + x) | load16(down + x);
+  return free & (unknown_top >> 7);
+}
+
+template <class Push>
+inline void push_cells(std::uint64_t hit, int x, Push&& push) {
+  for (std::uint64_t bits = hit; bits != 0; bits &= bits - 1) push(x + (__builtin_ctzll(bits) >> 3));
+}
+
 inline bool unknown(std::int8_t v) { return v < 0; }
 inline bool free_cell(std::int8_t v) { return static_cast<std::uint8_t>(v) < kFreeLimit; }
 
@@ -63,6 +85,17 @@ void scan(const OccupancyGrid& grid, const CellRect& region, std::vector<std::ui
     const std::int8_t* up_or_row = up != nullptr ? up : row;
     const std::int8_t* down_or_row = down != nullptr ? down : row;
     int x = xi0;
+    for (; x + 16 <= xi1; x += 16) {
+      const Bytes16 hit = frontier16(row, up_or_row, down_or_row, x);
+      std::memcpy(out + x, &hit, sizeof hit);
+      if (cells != nullptr) {
+        std::uint64_t half[2];
+        std::memcpy(half, &hit, sizeof half);
+        if ((half[0] | half[1]) == 0) continue;
+        push_cells(half[0], x, [&](int cx) { cells->push_back(Cell{cx, y}); });
+        push_cells(half[1], x + 8, [&](int cx) { cells->push_back(Cell{cx, y}); });
+      }
+    }
     for (; x + 8 <= xi1; x += 8) {
       const std::uint64_t c = load8(row + x);
       const std::uint64_t not_free = (c | ((c & kLow7) + kFreeBias)) & kHigh;
@@ -70,9 +103,7 @@ void scan(const OccupancyGrid& grid, const CellRect& region, std::vector<std::ui
           (load8(row + x - 1) | load8(row + x + 1) | load8(up_or_row + x) | load8(down_or_row + x)) & kHigh;
       const std::uint64_t hit = (unk & ~not_free) >> 7;
       std::memcpy(out + x, &hit, sizeof hit);
-      if (cells != nullptr)
-        for (std::uint64_t bits = hit; bits != 0; bits &= bits - 1)
-          cells->push_back(Cell{x + (__builtin_ctzll(bits) >> 3), y});
+      if (cells != nullptr) push_cells(hit, x, [&](int cx) { cells->push_back(Cell{cx, y}); });
     }
     for (; x < xi1; ++x) {
       out[x] = frontier_at(row, up, down, x, w);

@@ -42,41 +42,7 @@ struct WallContact {
   }
 };
 
-// SWAR over 8 grid bytes (little-endian: byte k is the cell k columns right of the first). A byte
-// is occupied when it is non-negative and at least kOccupiedThreshold: top bit clear and
-// (b & 0x7F) + (128 - 65) carrying into the top bit, which cannot spill into the next byte.
-constexpr std::uint64_t kHigh = 0x8080808080808080ULL;
-constexpr std::uint64_t kLow7 = 0x7F7F7F7F7F7F7F7FULL;
-constexpr std::uint64_t kOccupiedBias =
-    0x0101010101010101ULL * static_cast<std::uint64_t>(128 - OccupancyGrid::kOccupiedThreshold);
-constexpr std::uint64_t kFiveBytes = 0x000000FFFFFFFFFFULL;
-
-inline std::uint64_t occupied_bytes(const std::int8_t* p) {
-  std::uint64_t w;
-  std::memcpy(&w, p, sizeof w);
-  return ((w & kLow7) + kOccupiedBias) & ~w & kHigh;
-}
-
 }  // namespace
-
-bool occupied_within_two(const OccupancyGrid& grid, Cell c) {
-  const GridGeometry& g = grid.geometry;
-  if (c.x >= 2 && c.x + 6 <= g.width && c.y >= 2 && c.y + 2 < g.height) {
-    // The 5 x 5 block as five 5-byte row windows; the 8-byte loads stay inside the grid because
-    // x + 5 < width.
-    const std::ptrdiff_t w = g.width;
-    const std::int8_t* p = grid.data.data() + (c.y - 2) * w + (c.x - 2);
-    const std::uint64_t any = occupied_bytes(p) | occupied_bytes(p + w) | occupied_bytes(p + 2 * w) |
-                              occupied_bytes(p + 3 * w) | occupied_bytes(p + 4 * w);
-    return (any & kFiveBytes) != 0;
-  }
-  for (int dy = -2; dy <= 2; ++dy)
-    for (int dx = -2; dx <= 2; ++dx) {
-      const Cell n{c.x + dx, c.y + dy};
-      if (g.contains(n) && grid.is_occupied(n)) return true;
-    }
-  return false;
-}
 
 namespace {
 
@@ -200,25 +166,31 @@ const std::vector<Frontier>& FrontierDetector::cluster(const OccupancyGrid& grid
     ++m[i];
     long sum_x = 0, sum_y = 0;
     for (std::size_t head = 0; head < tail; ++head) {
-      const Cell c = queue_[head];
+      // Its two fields read one by one: each load then gets its value forwarded from the one store
+      // that wrote it a few cells ago (one 8-byte load over two 4-byte stores would stall).
+      const Cell c{queue_[head].x, queue_[head].y};
       sum_x += c.x;
       sum_y += c.y;
       if (queue_.size() < tail + 9) queue_.resize(2 * queue_.size());
       Cell* const q = queue_.data();
-      if (c.x > 0 && c.x + 2 < w && c.y > 0 && c.y + 1 < h) {
-        // Away from the edges: the three neighbours of a row read as one 4-byte word (the fourth
-        // byte, x + 2, lies in the row), their "unvisited" flags found together, and only those
-        // visited one by one: the same cells in the same order as the test of each neighbour.
+      if (c.x > 0 && c.x + 1 < w && c.y > 0 && c.y + 1 < h) {
+        // Away from the edges: the nine neighbours' "unvisited" tests gathered into one bit mask
+        // without branches, then only the unvisited ones visited, in bit order: the same cells in
+        // the same order as a test of each neighbour. Bytes are loaded and stored one at a time, so
+        // that a load that meets the store of an earlier step gets its value forwarded (a wider load
+        // over a narrower or shifted store stalls until the store retires).
         std::uint8_t* row = m + static_cast<std::size_t>(c.y - 1) * w + (c.x - 1);
-        for (int dy = 0; dy < 3; ++dy, row += w) {
-          std::uint32_t word;
-          std::memcpy(&word, row, sizeof word);
-          const std::uint32_t fresh = word & ~(word >> 1) & 0x00010101u;
-          if (fresh == 0) continue;
-          word += fresh;  // 1 -> 2, 5 -> 6: visited
-          std::memcpy(row, &word, sizeof word);
-          for (std::uint32_t bits = fresh; bits != 0; bits &= bits - 1)
-            q[tail++] = Cell{c.x - 1 + (__builtin_ctz(bits) >> 3), c.y - 1 + dy};
+        // Bit 3 dy + dx: neighbour (c.x - 1 + dx, c.y - 1 + dy) is unvisited.
+        unsigned fresh = 0;
+        for (int k = 0; k < 9; ++k) {
+          const unsigned v = row[(k / 3) * w + k % 3];
+          fresh |= ((v & 3) == 1 ? 1u : 0u) << k;
+        }
+        for (; fresh != 0; fresh &= fresh - 1) {
+          const int k = __builtin_ctz(fresh);
+          const int dy = k / 3, dx = k % 3;
+          ++row[dy * w + dx];  // 1 -> 2, 5 -> 6: visited
+          q[tail++] = Cell{c.x - 1 + dx, c.y - 1 + dy};
         }
         continue;
       }
