@@ -8,6 +8,7 @@
 #include <fhdrl/exploration/moved_obstacle_eraser.hpp>
 #include <fhdrl/exploration/trial.hpp>
 #include <fhdrl/frontier/frontier_detector.hpp>
+#include <fhdrl/frontier/incremental_frontiers.hpp>
 #include <fhdrl/mapping/mapper.hpp>
 #include <fhdrl/planning/astar.hpp>
 #include <fhdrl/planning/inflation.hpp>
@@ -51,6 +52,9 @@ struct ExplorationTrial::Impl {
   CostmapInflater inflater;
   Costmap costmap;
   FrontierDetector detector;
+  // The frontier clusters of the robot's map, kept up to date from every change the mapper reports:
+  // a selection then costs the path field and the goal search, not a pass over the whole grid.
+  IncrementalFrontierDetector clusters;
   std::unique_ptr<FrontierSelector> selector;
   AStarPlanner planner;
   std::unique_ptr<Controller> controller;
@@ -114,6 +118,7 @@ struct ExplorationTrial::Impl {
         inflater(config.inflation),
         costmap(truth.geometry),  // all unknown, as the mapper starts
         detector(config.frontier),
+        clusters(config.frontier),
         selector(chooser ? std::move(chooser) : make_selector(config.selector, config.heuristic)),
         planner(config.planner),
         controller(ctrl ? std::move(ctrl) : std::make_unique<RegulatedPurePursuit>(config.controller)),
@@ -144,6 +149,7 @@ struct ExplorationTrial::Impl {
   void note_map_change(const CellRect& changed) {
     map_changed = map_changed.united(changed);
     area.track(mapper->grid(), changed);
+    clusters.update(mapper->grid(), changed);
     map_dirty = true;
   }
 
@@ -581,7 +587,7 @@ struct ExplorationTrial::Impl {
     refresh_costmap();
     ++result.selections;
     const Pose2 pose = sim.estimated_pose();
-    frontiers = detector.detect(mapper->grid(), costmap, pose);
+    frontiers = detector.detect(clusters.frontiers(), costmap, pose);
     const bool delays_pending = release_delayed(t);
     candidates.clear();
     for (const Frontier& f : frontiers)

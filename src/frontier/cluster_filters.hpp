@@ -52,6 +52,11 @@ inline bool occupied_within_two(const OccupancyGrid& grid, Cell c) {
   return false;
 }
 
+/// detect_frontier_cells() over the whole grid, listing the frontier cells in row-major order in
+/// cells, and with flag_near_walls setting kNearWallFlag in the mask where occupied_within_two().
+void detect_flagged_frontier_cells(const OccupancyGrid& grid, std::vector<std::uint8_t>& mask, std::vector<Cell>& cells,
+                                   bool flag_near_walls);
+
 /// The frontier a cluster makes, or nullopt when config drops it (length, passage, wall interior).
 /// cells in search order, sum_x / sum_y the sums of their coordinates; flags[index] carries
 /// kNearWallFlag for every cell of the cluster near an occupied cell (read only when

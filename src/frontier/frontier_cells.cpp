@@ -1,5 +1,7 @@
 #include <fhdrl/frontier/frontier_cells.hpp>
 
+#include "frontier/cluster_filters.hpp"
+
 #include <algorithm>
 #include <cassert>
 #include <cstring>
@@ -57,7 +59,10 @@ inline std::uint8_t frontier_at(const std::int8_t* row, const std::int8_t* up, c
 }
 
 // The scan, appending the frontier cells found to *cells (row-major order) when cells is not null.
-void scan(const OccupancyGrid& grid, const CellRect& region, std::vector<std::uint8_t>& mask, std::vector<Cell>* cells) {
+// With flag_near_walls, frontier cells with an occupied cell within two cells also get
+// frontier_detail::kNearWallFlag, tested here while the grid rows around the row are in the cache.
+void scan(const OccupancyGrid& grid, const CellRect& region, std::vector<std::uint8_t>& mask, std::vector<Cell>* cells,
+          bool flag_near_walls = false) {
   const GridGeometry& g = grid.geometry;
   assert(mask.size() == g.size());
   assert(grid.data.size() == g.size());
@@ -73,8 +78,14 @@ void scan(const OccupancyGrid& grid, const CellRect& region, std::vector<std::ui
     const std::int8_t* up = y + 1 < h ? row + w : nullptr;
     const std::int8_t* down = y > 0 ? row - w : nullptr;
     std::uint8_t* out = mask.data() + static_cast<std::size_t>(y) * w;
+    // A frontier cell found at x: listed, and flagged when asked.
+    const auto found = [&](int x) {
+      if (cells != nullptr) cells->push_back(Cell{x, y});
+      if (flag_near_walls && frontier_detail::occupied_within_two(grid, {x, y})) out[x] |= frontier_detail::kNearWallFlag;
+    };
+    const bool listing = cells != nullptr || flag_near_walls;
     const auto keep = [&](int x) {
-      if (cells != nullptr && out[x] != 0) cells->push_back(Cell{x, y});
+      if (listing && out[x] != 0) found(x);
     };
     if (r.x0 == 0) {
       out[0] = frontier_at(row, up, down, 0, w);
@@ -88,12 +99,12 @@ void scan(const OccupancyGrid& grid, const CellRect& region, std::vector<std::ui
     for (; x + 16 <= xi1; x += 16) {
       const Bytes16 hit = frontier16(row, up_or_row, down_or_row, x);
       std::memcpy(out + x, &hit, sizeof hit);
-      if (cells != nullptr) {
+      if (listing) {
         std::uint64_t half[2];
         std::memcpy(half, &hit, sizeof half);
         if ((half[0] | half[1]) == 0) continue;
-        push_cells(half[0], x, [&](int cx) { cells->push_back(Cell{cx, y}); });
-        push_cells(half[1], x + 8, [&](int cx) { cells->push_back(Cell{cx, y}); });
+        push_cells(half[0], x, found);
+        push_cells(half[1], x + 8, found);
       }
     }
     for (; x + 8 <= xi1; x += 8) {
@@ -103,7 +114,7 @@ void scan(const OccupancyGrid& grid, const CellRect& region, std::vector<std::ui
           (load8(row + x - 1) | load8(row + x + 1) | load8(up_or_row + x) | load8(down_or_row + x)) & kHigh;
       const std::uint64_t hit = (unk & ~not_free) >> 7;
       std::memcpy(out + x, &hit, sizeof hit);
-      if (cells != nullptr) push_cells(hit, x, [&](int cx) { cells->push_back(Cell{cx, y}); });
+      if (listing) push_cells(hit, x, found);
     }
     for (; x < xi1; ++x) {
       out[x] = frontier_at(row, up, down, x, w);
@@ -132,6 +143,17 @@ void detect_frontier_cells(const OccupancyGrid& grid, std::vector<std::uint8_t>&
   cells.clear();
   scan(grid, grid.geometry.bounds(), mask, &cells);
 }
+
+namespace frontier_detail {
+
+void detect_flagged_frontier_cells(const OccupancyGrid& grid, std::vector<std::uint8_t>& mask, std::vector<Cell>& cells,
+                                   bool flag_near_walls) {
+  mask.resize(grid.geometry.size());
+  cells.clear();
+  scan(grid, grid.geometry.bounds(), mask, &cells, flag_near_walls);
+}
+
+}  // namespace frontier_detail
 
 void detect_frontier_cells(const OccupancyGrid& grid, std::vector<std::uint8_t>& mask) {
   mask.resize(grid.geometry.size());

@@ -143,17 +143,11 @@ bool in_sight(const Costmap& costmap, Cell a, Cell b) {
 
 const std::vector<Frontier>& FrontierDetector::cluster(const OccupancyGrid& grid) {
   const GridGeometry& g = grid.geometry;
-  detect_frontier_cells(grid, mask_, cells_);
+  frontier_detail::detect_flagged_frontier_cells(grid, mask_, cells_, config_.max_wall_contact_fraction < 1.0);
   frontiers_.clear();
   const int w = g.width;
   const int h = g.height;
   std::uint8_t* m = mask_.data();
-  // Frontier cells near an occupied cell, for the wall filter; tested in row-major order, where the
-  // five grid rows around a cell stream through the cache (a cluster's cells in search order would
-  // jump between rows).
-  if (config_.max_wall_contact_fraction < 1.0)
-    for (const Cell& c : cells_)
-      if (frontier_detail::occupied_within_two(grid, c)) m[g.index(c)] |= frontier_detail::kNearWallFlag;
   // Each cell not yet visited seeds a cluster, in row-major order.
   for (const Cell& seed : cells_) {
     const std::size_t i = g.index(seed);
@@ -263,10 +257,14 @@ void FrontierDetector::assign_goals(std::vector<Frontier>& frontiers, const Cost
 
 std::vector<Frontier> FrontierDetector::detect(const OccupancyGrid& grid, const Costmap& costmap, const Pose2& robot) {
   assert(grid.geometry == costmap.geometry);
-  std::vector<Frontier> result = cluster(grid);
+  return detect(cluster(grid), costmap, robot);
+}
+
+std::vector<Frontier> FrontierDetector::detect(std::vector<Frontier> clusters, const Costmap& costmap,
+                                               const Pose2& robot) {
   path_distances_.compute(costmap, robot.position(), config_.start_search_radius_m);
-  assign_goals(result, costmap, path_distances_);
-  return result;
+  assign_goals(clusters, costmap, path_distances_);
+  return clusters;
 }
 
 }  // namespace fhdrl

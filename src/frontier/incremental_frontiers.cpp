@@ -18,10 +18,7 @@ void IncrementalFrontierDetector::reset(const OccupancyGrid& grid) {
   slots_.clear();
   free_slots_.clear();
   order_.clear();
-  detect_frontier_cells(grid, mask_, cells_);
-  if (config_.max_wall_contact_fraction < 1.0)
-    for (const Cell& c : cells_)
-      if (frontier_detail::occupied_within_two(grid, c)) mask_[geometry_.index(c)] |= kNearWallFlag;
+  frontier_detail::detect_flagged_frontier_cells(grid, mask_, cells_, config_.max_wall_contact_fraction < 1.0);
   for (const Cell& c : cells_) {
     const std::size_t i = geometry_.index(c);
     if (label_[i] == 0) grow(grid, i);

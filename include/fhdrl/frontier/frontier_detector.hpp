@@ -63,6 +63,11 @@ class FrontierDetector {
   /// costmap must share the grid's geometry. Unreachable frontiers are still returned.
   std::vector<Frontier> detect(const OccupancyGrid& grid, const Costmap& costmap, const Pose2& robot);
 
+  /// The same for clusters found elsewhere (cluster() of the same grid, or an
+  /// IncrementalFrontierDetector's frontiers()): path distances from robot over costmap, then
+  /// assign_goals().
+  std::vector<Frontier> detect(std::vector<Frontier> clusters, const Costmap& costmap, const Pose2& robot);
+
   /// The path distance field of the last detect() call.
   const PathDistanceField& path_distances() const { return path_distances_; }
   /// The frontier-cell mask of the last cluster()/detect() call, row-major: nonzero = frontier cell
