@@ -72,14 +72,19 @@ struct GridRay {
 
   /// Enters the next cell (branch-free: which axis comes next is a coin flip the branch predictor
   /// cannot learn). Returns 1 when it stepped in x, 0 when in y.
+  ///
+  /// Both next boundaries are summed before the comparison and one is selected after it, so a step
+  /// costs a comparison and a select on the loop's dependency chain (an int-to-double conversion,
+  /// a product and a sum had been on it). The values are those of t += delta * (0 or 1): delta * 1
+  /// is delta, and the boundary that does not move keeps its value.
   int advance() {
-    const int along_x = t_x < t_y;
-    const int along_y = 1 - along_x;
-    cell.x += along_x * step_x;
-    cell.y += along_y * step_y;
-    t_x += delta_x * along_x;
-    t_y += delta_y * along_y;
-    return along_x;
+    const bool along_x = t_x < t_y;
+    const double next_x = t_x + delta_x, next_y = t_y + delta_y;
+    t_x = along_x ? next_x : t_x;
+    t_y = along_x ? t_y : next_y;
+    cell.x += along_x ? step_x : 0;
+    cell.y += along_x ? 0 : step_y;
+    return along_x ? 1 : 0;
   }
 
   /// Enters the diagonal cell at once, for a crossing exactly through a cell corner.
