@@ -70,13 +70,14 @@ struct GridRay {
   /// The parameter at which the ray leaves the current cell.
   double exit_t() const { return t_x < t_y ? t_x : t_y; }
 
-  /// Enters the next cell (branch-free: which axis comes next is a coin flip the branch predictor
-  /// cannot learn). Returns 1 when it stepped in x, 0 when in y.
+  /// Enters the next cell. Returns 1 when it stepped in x, 0 when in y.
   ///
-  /// Both next boundaries are summed before the comparison and one is selected after it, so a step
-  /// costs a comparison and a select on the loop's dependency chain (an int-to-double conversion,
-  /// a product and a sum had been on it). The values are those of t += delta * (0 or 1): delta * 1
-  /// is delta, and the boundary that does not move keeps its value.
+  /// Both next boundaries are summed before the comparison and one is selected after it. GCC makes
+  /// the select a branch on the axis; where it predicts right the next step starts at once, which
+  /// beat both the old branch-free update (an int-to-double conversion, a product and a sum on the
+  /// loop's dependency chain: BM_MapUpdate/logodds 1.5x slower) and SSE2 compare masks (1.1x
+  /// slower). The values are those of t += delta * (0 or 1): delta * 1 is delta, and the boundary
+  /// that does not move keeps its value.
   int advance() {
     const bool along_x = t_x < t_y;
     const double next_x = t_x + delta_x, next_y = t_y + delta_y;
