@@ -3,6 +3,7 @@
 
 #include <fhdrl/exploration/exploration_config.hpp>
 #include <fhdrl/frontier/frontier_detector.hpp>
+#include <fhdrl/frontier/incremental_frontiers.hpp>
 #include <fhdrl/planning/inflation.hpp>
 #include <fhdrl/scoring/frontier_selector.hpp>
 
@@ -108,6 +109,28 @@ void bind_frontier(nb::module_& m) {
            "Detects frontiers on `grid` seen from `pose` (map frame), scores them and chooses one. The costmap is "
            "the grid inflated by the config unless given.");
   m.def("selector_names", &selector_names, "The names make_selector accepts.");
+  nb::class_<IncrementalFrontierDetector>(
+      m, "IncrementalFrontierDetector",
+      "Frontier clusters kept up to date from the rectangle of cells a map update changed, equal after "
+      "every update to a full detection of the same map with the config's frontier settings (same "
+      "clusters, cells in the same order). Frontiers carry no goal points: Selector.select finds those.")
+      .def("__init__",
+           [](IncrementalFrontierDetector* d, const ExplorationConfig& config) {
+             new (d) IncrementalFrontierDetector(config.frontier);
+           },
+           nb::arg("config"))
+      .def("reset", &IncrementalFrontierDetector::reset, nb::arg("grid"), "Detects every frontier of `grid` afresh.")
+      .def(
+          "update",
+          [](IncrementalFrontierDetector& d, const OccupancyGrid& grid, std::tuple<int, int, int, int> changed) {
+            const auto [x0, y0, x1, y1] = changed;
+            d.update(grid, CellRect{x0, y0, x1, y1});
+          },
+          nb::arg("grid"), nb::arg("changed"),
+          "Updates after the cells in `changed` = (x0, y0, x1, y1), cells, half-open, changed value; every "
+          "other cell must be as at the last call. The first call detects everything.")
+      .def("frontiers", &IncrementalFrontierDetector::frontiers, "The frontiers, in a full detection's order.")
+      .def("__len__", &IncrementalFrontierDetector::size);
 }
 
 }  // namespace fhdrl::python

@@ -58,3 +58,24 @@ def test_selector_object_keeps_its_caches_between_calls():
     a = selector.select(ascii_grid(ROWS), ROBOT)
     b = selector.select(ascii_grid(ROWS), ROBOT)
     assert [s.h for s in a.scores] == [s.h for s in b.scores]
+
+
+def _cells(frontiers):
+    return [f.cells.tolist() for f in frontiers]
+
+
+def test_incremental_frontiers_follow_changes_like_a_full_detection():
+    grid = ascii_grid(ROWS)
+    incremental = fhdrl.IncrementalFrontierDetector(fhdrl.exploration_config())
+    incremental.update(grid, (0, 0, 0, 0))  # the first update detects everything
+    assert len(incremental) == 2
+    assert _cells(incremental.frontiers()) == _cells(fhdrl.select(grid, ROBOT, selector="nf").frontiers)
+    # Reveal the unknown band on the right (columns 31-39) as free space closed by a wall at x = 39:
+    # the right frontier disappears, the left one stays.
+    data = grid.data
+    data[1:19, 31:39] = 0
+    data[1:19, 39] = 100
+    incremental.update(grid, (31, 1, 40, 19))
+    assert len(incremental) == 1
+    assert _cells(incremental.frontiers()) == _cells(fhdrl.select(grid, ROBOT, selector="nf").frontiers)
+    assert incremental.frontiers()[0].centroid[0] == pytest.approx(0.15)
