@@ -81,7 +81,8 @@ void scan(const OccupancyGrid& grid, const CellRect& region, std::vector<std::ui
     // A frontier cell found at x: listed, and flagged when asked.
     const auto found = [&](int x) {
       if (cells != nullptr) cells->push_back(Cell{x, y});
-      if (flag_near_walls && frontier_detail::occupied_within_two(grid, {x, y})) out[x] |= frontier_detail::kNearWallFlag;
+      if (flag_near_walls && frontier_detail::occupied_within_two(grid, {x, y}))
+        out[x] |= frontier_detail::kNearWallFlag;
     };
     const bool listing = cells != nullptr || flag_near_walls;
     const auto keep = [&](int x) {

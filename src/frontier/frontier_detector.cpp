@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
-#include <cstring>
 
 namespace fhdrl {
 
@@ -42,10 +41,7 @@ struct WallContact {
   }
 };
 
-}  // namespace
-
-namespace {
-
+// The cells carry kNearWallFlag in `mask` (set by the frontier-cell scan).
 WallContact wall_contact(const GridGeometry& g, const std::uint8_t* mask, const std::vector<Cell>& cells) {
   WallContact contact;
   for (const Cell& c : cells) contact.touching += (mask[g.index(c)] & kNearWallFlag) != 0 ? 1 : 0;
@@ -201,7 +197,8 @@ const std::vector<Frontier>& FrontierDetector::cluster(const OccupancyGrid& grid
       }
     }
     queue_.resize(tail);
-    if (auto f = frontier_detail::make_frontier(grid, queue_, sum_x, sum_y, m, config_)) frontiers_.push_back(std::move(*f));
+    if (auto f = frontier_detail::make_frontier(grid, queue_, sum_x, sum_y, m, config_))
+      frontiers_.push_back(std::move(*f));
   }
   return frontiers_;
 }

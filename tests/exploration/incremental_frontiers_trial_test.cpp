@@ -88,7 +88,8 @@ TEST(IncrementalFrontierDetector, EqualsAFullDetectionAfterEveryScanOfWholeTrial
 
 TEST(IncrementalFrontierDetector, EqualsAFullDetectionAfterEveryScanOnSharedMaps) {
   const std::string dir = shared_maps();
-  if (dir.empty() || !std::filesystem::exists(dir + "/tb3_world.yaml")) GTEST_SKIP() << "no shared maps at '" << dir << "'";
+  if (dir.empty() || !std::filesystem::exists(dir + "/tb3_world.yaml"))
+    GTEST_SKIP() << "no shared maps at '" << dir << "'";
   for (const char* name : {"tb3_world", "stdr_simple_rooms"}) {
     const std::string yaml = dir + "/" + name + ".yaml";
     if (!std::filesystem::exists(yaml)) continue;

@@ -25,7 +25,8 @@ void expect_same(const std::vector<Frontier>& got, const std::vector<Frontier>& 
 
 std::int8_t random_value(Rng& rng, double unknown, double occupied) {
   const double u = rng.uniform();
-  return u < unknown ? OccupancyGrid::kUnknown : (u < unknown + occupied ? OccupancyGrid::kOccupied : OccupancyGrid::kFree);
+  if (u < unknown) return OccupancyGrid::kUnknown;
+  return u < unknown + occupied ? OccupancyGrid::kOccupied : OccupancyGrid::kFree;
 }
 
 TEST(IncrementalFrontierDetector, EqualsAFullDetectionAfterEveryRandomChange) {
@@ -44,11 +45,13 @@ TEST(IncrementalFrontierDetector, EqualsAFullDetectionAfterEveryRandomChange) {
     expect_same(incremental.frontiers(), full.cluster(grid), "trial " + std::to_string(trial) + ", start");
     for (int step = 0; step < 40; ++step) {
       const int x0 = static_cast<int>(rng.uniform_int(w + 4)) - 2, y0 = static_cast<int>(rng.uniform_int(h + 4)) - 2;
-      const CellRect r{x0, y0, x0 + 1 + static_cast<int>(rng.uniform_int(12)), y0 + 1 + static_cast<int>(rng.uniform_int(12))};
+      const int rw = 1 + static_cast<int>(rng.uniform_int(12)), rh = 1 + static_cast<int>(rng.uniform_int(12));
+      const CellRect r{x0, y0, x0 + rw, y0 + rh};
       // Unknown turned known (a scan), or back (an eraser), or walls appearing.
       const double unknown = step % 3 == 0 ? 0.6 : 0.05, occupied = step % 4 == 0 ? 0.3 : 0.05;
       for (int y = std::max(r.y0, 0); y < std::min(r.y1, h); ++y)
-        for (int x = std::max(r.x0, 0); x < std::min(r.x1, w); ++x) grid.at({x, y}) = random_value(rng, unknown, occupied);
+        for (int x = std::max(r.x0, 0); x < std::min(r.x1, w); ++x)
+          grid.at({x, y}) = random_value(rng, unknown, occupied);
       incremental.update(grid, r);
       const std::string where = "trial " + std::to_string(trial) + ", step " + std::to_string(step);
       expect_same(incremental.frontiers(), full.cluster(grid), where);
