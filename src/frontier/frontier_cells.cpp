@@ -70,7 +70,8 @@ void scan(const OccupancyGrid& grid, const CellRect& region, std::vector<std::ui
   if (r.empty()) return;
   const int w = g.width;
   const int h = g.height;
-  // The interior span where all 4 neighbours exist in x and 8-byte loads at x-1 .. x+8 stay in the row.
+  // The interior span where all 4 neighbours exist in x and the 16- and 8-byte loads at x - 1 onwards
+  // stay in the row: 16 cells a step, then 8 for what is left, then one by one.
   const int xi0 = std::max(r.x0, 1);
   const int xi1 = std::min(r.x1, w - 1);
   for (int y = r.y0; y < r.y1; ++y) {
@@ -137,12 +138,6 @@ void detect_frontier_cells(const OccupancyGrid& grid, const CellRect& region, st
 void detect_frontier_cells(const OccupancyGrid& grid, const CellRect& region, std::vector<std::uint8_t>& mask,
                            std::vector<Cell>& cells) {
   scan(grid, region, mask, &cells);
-}
-
-void detect_frontier_cells(const OccupancyGrid& grid, std::vector<std::uint8_t>& mask, std::vector<Cell>& cells) {
-  mask.resize(grid.geometry.size());
-  cells.clear();
-  scan(grid, grid.geometry.bounds(), mask, &cells);
 }
 
 namespace frontier_detail {

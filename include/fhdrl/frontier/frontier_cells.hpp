@@ -26,7 +26,4 @@ void detect_frontier_cells(const OccupancyGrid& grid, std::vector<std::uint8_t>&
 void detect_frontier_cells(const OccupancyGrid& grid, const CellRect& region, std::vector<std::uint8_t>& mask,
                            std::vector<Cell>& cells);
 
-/// Full-grid scan that also lists the frontier cells in row-major order (cells is cleared first).
-void detect_frontier_cells(const OccupancyGrid& grid, std::vector<std::uint8_t>& mask, std::vector<Cell>& cells);
-
 }  // namespace fhdrl
