@@ -106,7 +106,10 @@ void bind_result(nb::module_& m) {
       .def_ro("moving_obstacle_wait_s", &TrialResult::moving_obstacle_wait_s,
               "Seconds the loop waited to end for marks of moving obstacles to clear.")
       .def_ro("shield_interventions", &TrialResult::shield_interventions,
-              "Control periods in which the loop's dynamic_shield replaced the command.");
+              "Control periods in which the loop's dynamic_shield replaced the command.")
+      .def_ro("stopping_guard_interventions", &TrialResult::stopping_guard_interventions,
+              "Control periods in which the loop braked because the command's stop would touch a lethal cell "
+              "(loop.stopping_guard).");
 }
 
 std::string trial_summary(const ExplorationTrial& trial, const std::string& map, std::uint64_t seed, const Pose2& start,

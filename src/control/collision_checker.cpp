@@ -59,11 +59,14 @@ bool CollisionChecker::in_collision(const Costmap& costmap, const Vec2& p) const
 }
 
 double CollisionChecker::footprint_clearance(const Costmap& costmap, const Pose2& pose) const {
-  const double margin = config_.contact_margin;
-  if (config_.footprint_length <= 0.0 || config_.footprint_width <= 0.0) return margin;
+  return footprint_separation(costmap, pose, config_.contact_margin);
+}
+
+double CollisionChecker::footprint_separation(const Costmap& costmap, const Pose2& pose, double cap) const {
+  if (config_.footprint_length <= 0.0 || config_.footprint_width <= 0.0) return cap;
   const GridGeometry& geo = costmap.geometry;
   const double hx = 0.5 * config_.footprint_length, hy = 0.5 * config_.footprint_width;
-  const double reach = std::hypot(hx, hy) + margin;
+  const double reach = std::hypot(hx, hy) + cap;
   const Vec2 p = pose.position();
   const Cell lo = geo.cell_of(p - Vec2(reach, reach));
   const Cell hi = geo.cell_of(p + Vec2(reach, reach));
@@ -77,7 +80,7 @@ double CollisionChecker::footprint_clearance(const Costmap& costmap, const Pose2
   double extent[4];  // the rectangle's half-extent along each axis
   for (int a = 0; a < 4; ++a)
     extent[a] = hx * std::abs(axes[a][0] * c + axes[a][1] * s) + hy * std::abs(-axes[a][0] * s + axes[a][1] * c);
-  double best = margin;
+  double best = cap;
   for (int y = std::max(lo.y, 0); y <= std::min(hi.y, geo.height - 1); ++y) {
     for (int x = std::max(lo.x, 0); x <= std::min(hi.x, geo.width - 1); ++x) {
       if (costmap.at({x, y}) != Costmap::kLethal) continue;
@@ -148,6 +151,57 @@ bool CollisionChecker::trajectory_collides(const Costmap& costmap, const Pose2& 
     const Cell c = costmap.geometry.cell_of(p);
     if (costmap.geometry.contains(c) && costmap.at(c) == Costmap::kLethal) return true;
     if (clearance(costmap, p) < start_clearance - 1e-9) return true;
+  }
+  return false;
+}
+
+bool CollisionChecker::stopping_collides(const Costmap& costmap, const Pose2& start, const Twist& velocity,
+                                         const Twist& command, double period_s, double step_s, double accel_v,
+                                         double accel_omega) const {
+  if (config_.footprint_length <= 0.0 || config_.footprint_width <= 0.0 || !(step_s > 0.0)) return false;
+  const double margin = config_.contact_margin;
+  // Separations are measured up to this much beyond the margin, which is then the budget of
+  // motion before the next test.
+  constexpr double kLook = 0.05;
+  const double cap = margin + kLook;
+  // How fast the separation can shrink: a point of the box moves at most |v| + r |omega| (r its
+  // corners' radius), and the robot's own face normals turn with it, sweeping the projection of a
+  // cell up to cap + a cell's half diagonal beyond the corners.
+  const double lever = std::hypot(0.5 * config_.footprint_length, 0.5 * config_.footprint_width) + cap +
+                       costmap.geometry.resolution;
+  const double start_separation = footprint_separation(costmap, start, cap);
+  const bool start_touches = start_separation < margin;
+  const double floor = start_touches ? start_separation - 1e-9 : margin;
+  const auto ramp = [](double value, double goal, double limit) {
+    return value + std::clamp(goal - value, -limit, limit);
+  };
+  const double dv = accel_v * step_s, dw = accel_omega * step_s;
+  // The command's steps, then as many as braking can take (each step takes dv and dw off).
+  const int command_steps = std::max(0, static_cast<int>(std::lround(period_s / step_s)));
+  const double brake_s = (std::abs(velocity.v) + std::abs(command.v)) / accel_v +
+                         (std::abs(velocity.omega) + std::abs(command.omega)) / accel_omega;
+  const int max_steps = command_steps + static_cast<int>(std::ceil(brake_s / step_s)) + 1;
+  // Poses at the simulator's steps, as Box2D tests contacts; each one is tested once the motion
+  // since the last test may have used up the separation beyond the margin found there.
+  Twist now = velocity;
+  Pose2 pose = start;
+  double budget = start_separation - floor;
+  for (int k = 0; k < max_steps; ++k) {
+    const Twist goal = k < command_steps ? command : Twist{};
+    now.v = ramp(now.v, goal.v, dv);
+    now.omega = ramp(now.omega, goal.omega, dw);
+    const bool stopped = k >= command_steps && now.v == 0.0 && now.omega == 0.0;
+    const double mid_yaw = pose.yaw + 0.5 * now.omega * step_s;
+    pose.x += now.v * step_s * std::cos(mid_yaw);
+    pose.y += now.v * step_s * std::sin(mid_yaw);
+    pose.yaw += now.omega * step_s;
+    budget -= (std::abs(now.v) + lever * std::abs(now.omega)) * step_s;
+    if (budget < 0.0) {
+      const double separation = footprint_separation(costmap, pose, cap);
+      if (separation < floor) return true;
+      budget = separation - floor;
+    }
+    if (stopped) break;
   }
   return false;
 }

@@ -306,6 +306,7 @@ void add_loop_fields(FieldTable& t, LoopConfig& l) {
   t.add("loop", "time_limit_per_m2_s", l.time_limit_per_m2_s);
   t.add("loop", "completion_min_rate", l.completion_min_rate);
   t.add("loop", "return_to_start", l.return_to_start);
+  t.add("loop", "stopping_guard", l.stopping_guard);
   t.add("loop", "moving_obstacle_delay_s", l.moving_obstacle_delay_s);
   t.add("loop", "moving_obstacle_patience_s", l.moving_obstacle_patience_s);
   t.add("loop", "moving_obstacle_wait_s", l.moving_obstacle_wait_s);

@@ -663,10 +663,30 @@ struct ExplorationTrial::Impl {
   }
 
   // The command for this control period, through the shield against moving obstacles (unless the
-  // controller shields its own).
+  // controller shields its own), then the stopping guard.
   void control(double t) {
     choose_command(t);
     if (done) return;
+    shield_command();
+    guard_stopping();
+  }
+
+  // The robot cannot stop at once: turning at 1.5 rad/s it coasts 0.35 rad after a stop command,
+  // which no controller's own check (of its command, from the pose) covers. A command passes only
+  // where one control period of it and then braking at the limits keeps the box off the costmap's
+  // lethal cells (CollisionChecker::stopping_collides); else the robot brakes now, on the stop
+  // the previous period's check found clear.
+  void guard_stopping() {
+    if (!config.loop.stopping_guard || (command.v == 0.0 && command.omega == 0.0)) return;
+    const RobotDescription& robot = config.sim.robot;
+    if (static_check.stopping_collides(costmap, sim.estimated_pose(), sim.velocity(), command, dt,
+                                       1.0 / config.sim.physics_hz, robot.max_accel_v, robot.max_accel_omega)) {
+      command = {};
+      ++result.stopping_guard_interventions;
+    }
+  }
+
+  void shield_command() {
     if (mode == Mode::Following && controller->shields_itself()) return;
     const Pose2 pose = sim.estimated_pose();
     const Twist dodge = shield.filter(command, pose);

@@ -1,8 +1,10 @@
 #include <fhdrl/control/collision_checker.hpp>
 #include <fhdrl/core/error.hpp>
+#include <fhdrl/core/rng.hpp>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace fhdrl {
@@ -98,6 +100,110 @@ TEST(CollisionChecker, FootprintClearanceOfTheBox) {
   CollisionCheckConfig bad;
   bad.contact_margin = -0.01;
   EXPECT_THROW(CollisionChecker{bad}, ParameterError);
+}
+
+// The yaw, turning counter-clockwise from `start` in 0.005 rad steps, at which the box first comes
+// within the contact margin of a lethal cell (rotation_collides, an independent check); 10 if none
+// within 3 rad.
+double first_contact_turn(const CollisionChecker& checker, const Costmap& cm, const Pose2& start) {
+  for (double a = 0.005; a < 3.0; a += 0.005)
+    if (checker.rotation_collides(cm, start, a)) return a;
+  return 10.0;
+}
+
+TEST(CollisionChecker, StoppingCoversTheTurnTheRobotCoastsThrough) {
+  // Turning at 1.5 rad/s with 3.2 rad/s^2 of braking, the robot coasts 1.5^2 / (2 * 3.2) = 0.35 rad
+  // after any stop. A command of 0.05 rad/s, checked as that command alone for 0.6 s, turns 0.03 rad.
+  const Costmap cm = one_obstacle();  // lethal [1.0, 1.05] x [0.5, 0.55]
+  CollisionChecker checker;
+  const double coast = 1.5 * 1.5 / (2.0 * 3.2);
+  const Twist turning{0.0, 1.5}, slow_turn{0.0, 0.05};
+  int near = 0, far = 0;
+  for (double yaw = -M_PI; yaw < M_PI; yaw += 0.05) {
+    const Pose2 start{0.8, 0.525, yaw};  // the cell 0.2 m ahead of the centre, 0.06 m off the front
+    if (checker.footprint_clearance(cm, start) < checker.config().contact_margin) continue;
+    const double contact = first_contact_turn(checker, cm, start);
+    // The command's own check sees nothing within its 0.03 rad at any of these starts.
+    if (contact > 0.05) {
+      EXPECT_FALSE(checker.trajectory_collides(cm, start, slow_turn, 0.6, 0.25)) << yaw;
+    }
+    if (contact < coast - 0.03) {
+      ++near;
+      EXPECT_TRUE(checker.stopping_collides(cm, start, turning, slow_turn, 0.05, 0.01, 2.5, 3.2)) << yaw;
+      // From rest the same command turns about 0.0004 rad before it stops.
+      if (contact > 0.01) {
+        EXPECT_FALSE(checker.stopping_collides(cm, start, Twist{}, slow_turn, 0.05, 0.01, 2.5, 3.2)) << yaw;
+      }
+    } else if (contact > coast + 0.05 + 0.03) {  // also the 0.05 s of the command before braking
+      ++far;
+      EXPECT_FALSE(checker.stopping_collides(cm, start, turning, slow_turn, 0.05, 0.01, 2.5, 3.2)) << yaw;
+    }
+  }
+  EXPECT_GT(near, 3);
+  EXPECT_GT(far, 3);
+}
+
+TEST(CollisionChecker, StoppingCoversTheDistanceTheRobotCoasts) {
+  // Driving at 0.26 m/s towards the cell, with 2.5 m/s^2 of braking: 0.05 s of the command and then
+  // 0.26^2 / (2 * 2.5) = 0.0135 m of braking, about 0.027 m in all.
+  const Costmap cm = one_obstacle();
+  CollisionChecker checker;
+  const double front = 0.5 * checker.config().footprint_length, margin = checker.config().contact_margin;
+  const Twist driving{0.26, 0.0};
+  const Twist creep{0.01, 0.0};
+  // Front face 0.02 + 0.01 m short of the cell: the creep alone stays clear, its coast does not.
+  const Pose2 close{1.0 - margin - 0.01 - front, 0.525, 0.0};
+  // (the box itself; trajectory_collides also tests the 0.21 m disc, which is already too close)
+  EXPECT_GE(checker.footprint_clearance(cm, Pose2{close.x + 0.006, close.y, 0.0}), margin);
+  EXPECT_TRUE(checker.stopping_collides(cm, close, driving, creep, 0.05, 0.01, 2.5, 3.2));
+  EXPECT_FALSE(checker.stopping_collides(cm, close, Twist{}, creep, 0.05, 0.01, 2.5, 3.2));
+  // 0.02 + 0.04 m short: 0.027 m of coast fits.
+  const Pose2 clear{1.0 - margin - 0.04 - front, 0.525, 0.0};
+  EXPECT_FALSE(checker.stopping_collides(cm, clear, driving, creep, 0.05, 0.01, 2.5, 3.2));
+  // Already within the margin: backing away passes, coasting on does not.
+  const Pose2 touching{1.0 - 0.5 * margin - front, 0.525, 0.0};
+  EXPECT_FALSE(checker.stopping_collides(cm, touching, Twist{-0.1, 0.0}, Twist{-0.1, 0.0}, 0.05, 0.01, 2.5, 3.2));
+  EXPECT_TRUE(checker.stopping_collides(cm, touching, Twist{0.05, 0.0}, Twist{}, 0.05, 0.01, 2.5, 3.2));
+}
+
+TEST(CollisionChecker, StoppingTestsEveryPhysicsStepItCouldTouchAt) {
+  // Against the plain version: the same ramp (each 0.01 s step moves v and omega at most accel x
+  // 0.01 towards the goal: the command for 0.05 s, then 0) with the box tested after every step.
+  // Grazes a fraction of a millimetre deep between two 0.05 rad samples must not slip through.
+  Costmap cm(GridGeometry{40, 40, 0.05, {-1.0, -1.0}}, 0);
+  Rng rng(7);
+  for (int i = 0; i < 12; ++i) cm.at({10 + static_cast<int>(rng.uniform_int(20)), 10 + static_cast<int>(rng.uniform_int(20))}) = Costmap::kLethal;
+  CollisionChecker checker;
+  const double margin = checker.config().contact_margin;
+  const auto plain = [&](Pose2 pose, Twist now, const Twist& command) {
+    const double start = checker.footprint_clearance(cm, pose);
+    const double floor = start < margin ? start - 1e-9 : margin;
+    for (int k = 0; k < 1000; ++k) {
+      const Twist goal = k < 5 ? command : Twist{};
+      now.v += std::clamp(goal.v - now.v, -0.025, 0.025);
+      now.omega += std::clamp(goal.omega - now.omega, -0.032, 0.032);
+      const double mid = pose.yaw + 0.5 * now.omega * 0.01;
+      pose.x += now.v * 0.01 * std::cos(mid);
+      pose.y += now.v * 0.01 * std::sin(mid);
+      pose.yaw += now.omega * 0.01;
+      if (checker.footprint_clearance(cm, pose) < floor) return true;
+      if (k >= 5 && now.v == 0.0 && now.omega == 0.0) return false;
+    }
+    return false;
+  };
+  int collide = 0, trials = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const Pose2 start{rng.uniform(-0.3, 0.3), rng.uniform(-0.3, 0.3), rng.uniform(-M_PI, M_PI)};
+    const Twist velocity{rng.uniform(-0.26, 0.26), rng.uniform(-1.8, 1.8)};
+    const Twist command{rng.uniform(-0.26, 0.26), rng.uniform(-1.8, 1.8)};
+    const bool expected = plain(start, velocity, command);
+    ASSERT_EQ(checker.stopping_collides(cm, start, velocity, command, 0.05, 0.01, 2.5, 3.2), expected)
+        << i << " at " << start.x << ", " << start.y << ", " << start.yaw;
+    collide += expected;
+    ++trials;
+  }
+  EXPECT_GT(collide, trials / 10);
+  EXPECT_LT(collide, trials * 9 / 10);
 }
 
 TEST(ScanBlocksMotion, CorridorAheadOrBehind) {

@@ -365,10 +365,48 @@ class RammingController final : public Controller {
   void reset() override {}
 };
 
+// A controller that spins on the spot at full rate whatever it sees (a policy dithering by a wall).
+class SpinningController final : public Controller {
+ public:
+  std::string name() const override { return "spinning"; }
+  void set_path(const Path&) override {}
+  ControlOutput compute(const ControlInput&) override {
+    ControlOutput out;
+    out.command = {0.0, 1.82};
+    return out;
+  }
+  void reset() override {}
+};
+
+TEST(StoppingGuard, NoCommandDrivesTheBoxIntoAWall) {
+  const OccupancyGrid world = two_rooms();
+  // Rammed at full speed from 1 m, or turned on the spot at full rate 0.22 m from the west wall
+  // (the box's corners, 0.208 m out, come within Box2D's 2 cm contact distance of it): without the
+  // guard the robot touches the wall, with it the robot stops short.
+  const auto run = [&](bool guard, const Pose2& start, std::unique_ptr<Controller> controller) {
+    ExplorationConfig config = fast_config();
+    config.loop.time_limit_s = 40.0;
+    config.loop.stopping_guard = guard;
+    ExplorationTrial trial(world, config, start, 1, std::move(controller));
+    return trial.run();
+  };
+  const Pose2 ram_start{1.0, 1.0, M_PI}, spin_start{0.37, 1.0, 0.0};
+  EXPECT_GE(run(false, ram_start, std::make_unique<RammingController>()).collisions, 1);
+  EXPECT_GE(run(false, spin_start, std::make_unique<SpinningController>()).collisions, 1);
+  const TrialResult rammed = run(true, ram_start, std::make_unique<RammingController>());
+  EXPECT_EQ(rammed.collisions, 0);
+  EXPECT_GT(rammed.stopping_guard_interventions, 0);
+  EXPECT_GT(rammed.distance_m, 0.5) << "it drives until the wall is near";
+  const TrialResult spun = run(true, spin_start, std::make_unique<SpinningController>());
+  EXPECT_EQ(spun.collisions, 0);
+  EXPECT_GT(spun.stopping_guard_interventions, 0);
+}
+
 TEST(TrialReport, EveryCollisionIsRecordedWhereItHappened) {
   const OccupancyGrid world = two_rooms();
   ExplorationConfig config = fast_config();
   config.loop.time_limit_s = 40.0;
+  config.loop.stopping_guard = false;  // else the loop brakes before the wall (StoppingGuard above)
   ExplorationTrial trial(world, config, {1.0, 1.0, M_PI}, 1, std::make_unique<RammingController>());  // 1 m from the west wall
   const TrialResult& r = trial.run();
   ASSERT_GE(r.collisions, 1) << "driving straight on must hit the wall ahead; " << to_string(r.end_reason) << " " << r.time_s << " s " << r.distance_m << " m";

@@ -57,11 +57,26 @@ class CollisionChecker {
   bool trajectory_collides(const Costmap& costmap, const Pose2& start, const Twist& command, double duration_s,
                            double max_distance_m) const;
 
+  /// Whether the robot, moving at `velocity` now (robot frame, m/s and rad/s), comes within
+  /// contact_margin of a lethal cell with its rectangle while it follows `command` for `period_s`
+  /// seconds and then brakes to a standstill. Both phases ramp v and omega as the simulator does,
+  /// each physics step of `step_s` seconds by at most accel_v (accel_omega) times step_s, so the
+  /// check covers the metres and radians the robot coasts after any later stop. No pose at the end
+  /// of a physics step is skipped: a pose is tested whenever the motion since the last test may have
+  /// used up the clearance beyond the margin found there (conservative advancement). A start already
+  /// that close fails only where the rectangle's clearance falls below its start value, so the
+  /// robot may still back away from a contact.
+  bool stopping_collides(const Costmap& costmap, const Pose2& start, const Twist& velocity, const Twist& command,
+                         double period_s, double step_s, double accel_v, double accel_omega) const;
+
   /// The validated configuration.
   const CollisionCheckConfig& config() const { return config_; }
 
  private:
   CollisionCheckConfig config_;
+
+  /// The separation footprint_clearance measures, capped at `cap` instead of contact_margin.
+  double footprint_separation(const Costmap& costmap, const Pose2& pose, double cap) const;
 };
 
 /// Whether a lidar return lies in the corridor swept by the footprint disc when moving straight

@@ -55,6 +55,10 @@ struct LoopConfig {
   /// After exploration ends (by anything but the time limit), drive back to the start pose; the
   /// return's time and distance are reported apart (TrialResult::return_home).
   bool return_to_start = false;
+  /// Brake instead of sending a command whose stop (one control period of it, then braking at the
+  /// robot's acceleration limits) would bring the box within the contact margin of a lethal cell
+  /// (CollisionChecker::stopping_collides), whatever the controller or recovery behind it.
+  bool stopping_guard = true;
   /// Moving obstacles: a goal given up while something moving blocks it is delayed, not struck.
   /// Blocked means: no path, but one once the marks of what moves (MovedObstacleEraser) are
   /// cleared; or no progress while such marks are on the map. A delayed goal is a candidate again

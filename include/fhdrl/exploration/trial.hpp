@@ -154,6 +154,7 @@ struct TrialResult {
   long long moving_marks_taken_back = 0;  ///< map cells set back after a moving obstacle left (MovedObstacleEraser)
   double moving_obstacle_wait_s = 0.0;    ///< seconds the loop waited to end while marks of moving obstacles were on the map
   int shield_interventions = 0;           ///< control periods in which the loop's DynamicShield replaced the command
+  int stopping_guard_interventions = 0;   ///< control periods in which the stopping guard braked instead (loop.stopping_guard)
   MapAccuracy map_accuracy;           ///< when exploration ended
   LocalizationStats localization;     ///< until exploration ended
 };
