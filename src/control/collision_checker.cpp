@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 namespace fhdrl {
 
@@ -206,14 +208,42 @@ bool CollisionChecker::stopping_collides(const Costmap& costmap, const Pose2& st
   return false;
 }
 
+namespace {
+
+// cos and sin of every beam's angle for one scan layout (first angle, increment, beam count),
+// computed once per thread and kept while the layout stays the same: the values std::cos and
+// std::sin of scan.angle(i) give, without 360 of each at every control step.
+struct BeamDirections {
+  double angle_min = std::numeric_limits<double>::quiet_NaN();
+  double angle_increment = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> cos, sin;
+};
+
+const BeamDirections& beam_directions(const LaserScan& scan) {
+  thread_local BeamDirections d;
+  if (d.cos.size() != scan.size() || d.angle_min != scan.angle_min || d.angle_increment != scan.angle_increment) {
+    d.angle_min = scan.angle_min;
+    d.angle_increment = scan.angle_increment;
+    d.cos.resize(scan.size());
+    d.sin.resize(scan.size());
+    for (std::size_t i = 0; i < scan.size(); ++i) {
+      d.cos[i] = std::cos(scan.angle(i));
+      d.sin[i] = std::sin(scan.angle(i));
+    }
+  }
+  return d;
+}
+
+}  // namespace
+
 bool scan_blocks_motion(const LaserScan& scan, double direction, double robot_radius, double distance_m) {
   const double reach = robot_radius + distance_m;
+  const BeamDirections& beam = beam_directions(scan);
   for (std::size_t i = 0; i < scan.size(); ++i) {
     const float r = scan.ranges[i];
     if (!LaserScan::is_hit(r) || r < scan.range_min) continue;
-    const double a = scan.angle(i);
-    const double x = r * std::cos(a) * (direction < 0.0 ? -1.0 : 1.0);
-    const double y = r * std::sin(a);
+    const double x = r * beam.cos[i] * (direction < 0.0 ? -1.0 : 1.0);
+    const double y = r * beam.sin[i];
     if (x > 0.0 && x <= reach && std::abs(y) <= robot_radius) return true;
   }
   return false;
