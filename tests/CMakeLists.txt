@@ -37,10 +37,13 @@ foreach(module core io frontier scoring mapping sim nn planning control viz expl
                                           GTest::gtest GTest::gtest_main fhdrl_warnings nlohmann_json::nlohmann_json)
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endforeach()
-# The nn suite also tests the module's private GEMM kernels (src/nn/sgemm.hpp).
-if(TARGET fhdrl_nn_tests)
-  target_include_directories(fhdrl_nn_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
-endif()
+# The nn suite also tests the module's private GEMM kernels (src/nn/sgemm.hpp), the planning suite
+# its distance transform (src/planning/squared_distance.hpp).
+foreach(suite fhdrl_nn_tests fhdrl_planning_tests)
+  if(TARGET ${suite})
+    target_include_directories(${suite} PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  endif()
+endforeach()
 if(TARGET fhdrl_apps_tests AND FHDRL_BUILD_APPS)
   add_dependencies(fhdrl_apps_tests ${FHDRL_APPS})  # app tests call the executables
 endif()

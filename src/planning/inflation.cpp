@@ -1,8 +1,7 @@
 #include <fhdrl/core/error.hpp>
 #include <fhdrl/planning/inflation.hpp>
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
+#include "planning/squared_distance.hpp"
 
 #include <algorithm>
 #include <cassert>
@@ -98,23 +97,15 @@ void CostmapInflater::recompute(const OccupancyGrid& grid, const CellRect& write
   }
   if (!any_lethal || cell_radius_ == 0) return;  // Nav2 skips inflation when the radius rounds to 0 cells
 
-  distance_.resize(mask_.size());
-  const cv::Mat mask(h, w, CV_8U, mask_.data());
-  cv::Mat distance(h, w, CV_32F, distance_.data());
-  cv::distanceTransform(mask, distance, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-  // distanceTransform reallocates when the output does not fit; it must have written our buffer.
-  assert(distance.data == reinterpret_cast<uchar*>(distance_.data()));
+  planning_detail::squared_distance_transform(mask_.data(), w, h, distance_, envelope_cells_, envelope_breaks_);
 
-  const double cutoff = static_cast<double>(cell_radius_);
-  const std::size_t max_squared = cost_by_squared_.size() - 1;
+  // Cells farther than cell_radius_ get no cost (Nav2's cut-off at the inflation radius).
+  const auto max_squared = static_cast<std::int64_t>(cost_by_squared_.size() - 1);
   for (int y = write.y0; y < write.y1; ++y) {
-    const float* dist = distance_.data() + static_cast<std::size_t>(y - read.y0) * w + (write.x0 - read.x0);
+    const std::int64_t* dist = distance_.data() + static_cast<std::size_t>(y - read.y0) * w + (write.x0 - read.x0);
     std::uint8_t* dst = out.data.data() + g.index({write.x0, y});
     for (int x = 0; x < write.x1 - write.x0; ++x) {
-      const double d = dist[x];
-      if (d > cutoff + 0.5) continue;
-      // The float distance is sqrt(integer) to ~1e-7; rounding its square recovers the integer.
-      const auto d2 = static_cast<std::size_t>(std::lround(d * d));
+      const std::int64_t d2 = dist[x];
       if (d2 > max_squared) continue;
       const std::uint8_t cost = cost_by_squared_[d2];
       std::uint8_t& cell = dst[x];

@@ -1,11 +1,16 @@
 #include <fhdrl/core/ascii_grid.hpp>
 #include <fhdrl/core/error.hpp>
 #include <fhdrl/io/map_io.hpp>
+#include <fhdrl/core/rng.hpp>
 #include <fhdrl/planning/inflation.hpp>
 
 #include <gtest/gtest.h>
 
+#include "planning/squared_distance.hpp"
+
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
@@ -27,6 +32,31 @@ OccupancyGrid single_obstacle(int size, Cell obstacle, double resolution = 0.05)
   OccupancyGrid grid(GridGeometry{size, size, resolution, {0.0, 0.0}}, OccupancyGrid::kFree);
   grid.at(obstacle) = OccupancyGrid::kOccupied;
   return grid;
+}
+
+TEST(SquaredDistanceTransform, EqualsTheNearestObstacleByBruteForce) {
+  // Random windows from 1 x 1 to 40 x 40, from one obstacle to dense ones, and none at all.
+  Rng rng(3);
+  std::vector<std::int64_t> out, cells;
+  std::vector<double> breaks;
+  for (int trial = 0; trial < 300; ++trial) {
+    const int w = 1 + static_cast<int>(rng.uniform_int(40)), h = 1 + static_cast<int>(rng.uniform_int(40));
+    const double density = trial % 3 == 0 ? 0.002 : rng.uniform(0.0, 0.3);
+    std::vector<std::uint8_t> mask(static_cast<std::size_t>(w) * h, 1);
+    for (auto& m : mask) m = rng.uniform() < density ? 0 : 1;
+    if (trial % 7 == 0) mask[rng.uniform_int(mask.size())] = 0;
+    planning_detail::squared_distance_transform(mask.data(), w, h, out, cells, breaks);
+    ASSERT_EQ(out.size(), mask.size());
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        std::int64_t best = planning_detail::kUnreachable;
+        for (int oy = 0; oy < h; ++oy)
+          for (int ox = 0; ox < w; ++ox)
+            if (mask[static_cast<std::size_t>(oy) * w + ox] == 0)
+              best = std::min<std::int64_t>(best, (x - ox) * (x - ox) + (y - oy) * (y - oy));
+        ASSERT_EQ(out[static_cast<std::size_t>(y) * w + x], best) << w << " x " << h << " at " << x << ", " << y;
+      }
+  }
 }
 
 TEST(Inflation, HandComputedCostsAroundOneObstacle) {

@@ -3,7 +3,7 @@
 ///
 /// Static layer: occupied cells (OccupancyGrid::classify) -> 254 lethal, unknown -> 255, free -> 0.
 /// Inflation: d = Euclidean distance in cells from a cell centre to the nearest lethal cell centre
-/// (exact, from cv::distanceTransform); cells with d <= ceil(inflation_radius / resolution) get
+/// (exact: its square is computed in integers); cells with d <= ceil(inflation_radius / resolution) get
 ///   d == 0                              -> 254 (lethal)
 ///   d * resolution <= inscribed_radius  -> 253 (inscribed)
 ///   else  (unsigned char)(252 * exp(-cost_scaling_factor * (d * resolution - inscribed_radius)))
@@ -39,8 +39,7 @@ Costmap inflate(const OccupancyGrid& grid, const InflationConfig& config);
 void inflate(const OccupancyGrid& grid, const InflationConfig& config, Costmap& out);
 
 /// Reusable inflation: keeps the cost table and the distance-transform buffers between calls, so
-/// repeated inflation of same-sized grids (every exploration step) allocates nothing of its own
-/// (OpenCV's exact transform still uses a scratch buffer internally).
+/// repeated inflation of same-sized grids (every exploration step) allocates nothing.
 class CostmapInflater {
  public:
   /// Validates the config (ParameterError).
@@ -67,7 +66,9 @@ class CostmapInflater {
   int cell_radius_ = 0;                        // ceil(inflation_radius / resolution), cells
   std::vector<std::uint8_t> cost_by_squared_;  // index: squared cell distance, up to cell_radius_^2
   std::vector<std::uint8_t> mask_;             // 0 at lethal cells, 1 elsewhere, over the read window
-  std::vector<float> distance_;                // cells
+  std::vector<std::int64_t> distance_;         // squared distance to the nearest lethal cell, cells²
+  std::vector<std::int64_t> envelope_cells_;   // scratch of the distance transform
+  std::vector<double> envelope_breaks_;
 };
 
 }  // namespace fhdrl
