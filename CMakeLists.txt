@@ -50,7 +50,7 @@ fhdrl_add_module(scoring     PUBLIC fhdrl::core fhdrl::frontier)
 fhdrl_add_module(mapping     PUBLIC fhdrl::core PRIVATE octomap octomath)
 fhdrl_add_module(sim         PUBLIC fhdrl::core PRIVATE box2d::box2d)
 fhdrl_add_module(nn          PUBLIC fhdrl::core fhdrl::io PRIVATE nlohmann_json::nlohmann_json)
-fhdrl_add_module(planning    PUBLIC fhdrl::core PRIVATE opencv_core opencv_imgproc)
+fhdrl_add_module(planning    PUBLIC fhdrl::core)
 fhdrl_add_module(control     PUBLIC fhdrl::core fhdrl::nn fhdrl::planning)
 fhdrl_add_module(viz         PUBLIC fhdrl::core fhdrl::frontier opencv_core PRIVATE fhdrl::io opencv_imgproc opencv_imgcodecs opencv_videoio)
 fhdrl_add_module(exploration PUBLIC fhdrl::core fhdrl::io fhdrl::frontier fhdrl::scoring fhdrl::mapping
