@@ -352,31 +352,25 @@ TEST(FailureModes, StuckRobotRecoversThenBlacklistsThenEnds) {
   EXPECT_EQ(j["return_home"]["attempted"], false);
 }
 
-// A controller that drives straight ahead whatever it sees.
-class RammingController final : public Controller {
+// A controller that sends one command whatever it sees: straight ahead at full speed (ramming), or
+// a turn on the spot at full rate (a policy dithering by a wall).
+class ConstantController final : public Controller {
  public:
-  std::string name() const override { return "ramming"; }
+  explicit ConstantController(const Twist& command) : command_(command) {}
+  std::string name() const override { return "constant"; }
   void set_path(const Path&) override {}
   ControlOutput compute(const ControlInput&) override {
     ControlOutput out;
-    out.command = {0.26, 0.0};
+    out.command = command_;
     return out;
   }
   void reset() override {}
+
+ private:
+  Twist command_;
 };
 
-// A controller that spins on the spot at full rate whatever it sees (a policy dithering by a wall).
-class SpinningController final : public Controller {
- public:
-  std::string name() const override { return "spinning"; }
-  void set_path(const Path&) override {}
-  ControlOutput compute(const ControlInput&) override {
-    ControlOutput out;
-    out.command = {0.0, 1.82};
-    return out;
-  }
-  void reset() override {}
-};
+const Twist kRam{0.26, 0.0}, kSpin{0.0, 1.82};
 
 TEST(StoppingGuard, NoCommandDrivesTheBoxIntoAWall) {
   const OccupancyGrid world = two_rooms();
@@ -391,13 +385,13 @@ TEST(StoppingGuard, NoCommandDrivesTheBoxIntoAWall) {
     return trial.run();
   };
   const Pose2 ram_start{1.0, 1.0, M_PI}, spin_start{0.37, 1.0, 0.0};
-  EXPECT_GE(run(false, ram_start, std::make_unique<RammingController>()).collisions, 1);
-  EXPECT_GE(run(false, spin_start, std::make_unique<SpinningController>()).collisions, 1);
-  const TrialResult rammed = run(true, ram_start, std::make_unique<RammingController>());
+  EXPECT_GE(run(false, ram_start, std::make_unique<ConstantController>(kRam)).collisions, 1);
+  EXPECT_GE(run(false, spin_start, std::make_unique<ConstantController>(kSpin)).collisions, 1);
+  const TrialResult rammed = run(true, ram_start, std::make_unique<ConstantController>(kRam));
   EXPECT_EQ(rammed.collisions, 0);
   EXPECT_GT(rammed.stopping_guard_interventions, 0);
   EXPECT_GT(rammed.distance_m, 0.5) << "it drives until the wall is near";
-  const TrialResult spun = run(true, spin_start, std::make_unique<SpinningController>());
+  const TrialResult spun = run(true, spin_start, std::make_unique<ConstantController>(kSpin));
   EXPECT_EQ(spun.collisions, 0);
   EXPECT_GT(spun.stopping_guard_interventions, 0);
 }
@@ -407,7 +401,7 @@ TEST(TrialReport, EveryCollisionIsRecordedWhereItHappened) {
   ExplorationConfig config = fast_config();
   config.loop.time_limit_s = 40.0;
   config.loop.stopping_guard = false;  // else the loop brakes before the wall (StoppingGuard above)
-  ExplorationTrial trial(world, config, {1.0, 1.0, M_PI}, 1, std::make_unique<RammingController>());  // 1 m from the west wall
+  ExplorationTrial trial(world, config, {1.0, 1.0, M_PI}, 1, std::make_unique<ConstantController>(kRam));  // 1 m from the west wall
   const TrialResult& r = trial.run();
   ASSERT_GE(r.collisions, 1) << "driving straight on must hit the wall ahead; " << to_string(r.end_reason) << " " << r.time_s << " s " << r.distance_m << " m";
   ASSERT_EQ(r.collision_events.size(), static_cast<std::size_t>(r.collisions));
