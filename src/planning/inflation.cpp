@@ -4,7 +4,6 @@
 #include "planning/squared_distance.hpp"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
 
 namespace fhdrl {
