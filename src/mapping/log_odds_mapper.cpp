@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <climits>
+#include <type_traits>
 
 namespace fhdrl {
 
@@ -89,37 +90,33 @@ void LogOddsMapper::trace_free(const Vec2& from, const Vec2& to) {
   const float saturated_free = min_;
   const unsigned width = static_cast<unsigned>(g.width), height = static_cast<unsigned>(g.height);
   std::ptrdiff_t index = static_cast<std::ptrdiff_t>(g.index(cell));
-  const auto visit = [&] {
-    CellEvidence& evidence = cells[index];
-    if (evidence.stamp != epoch) {
-      evidence.stamp = epoch;
-      // A cell at the lower clamp is already free and a miss cannot move it.
-      if (evidence.log_odds > saturated_free) apply(evidence, static_cast<std::size_t>(index), miss_);
-    }
-  };
-  if (end.x > 0 && end.y > 0 && end.x < g.width - 1 && end.y < g.height - 1) {
-    // The walk moves monotonically in x and y from a cell on the grid towards `end`. It stops at
-    // `end`, or, where rounding makes it cross the boundary beyond `end`'s column (row) first, it may
-    // go on in that next column (row) until the parameter passes the length: the far side of that
-    // one column lies a whole cell's parameter beyond the length, far more than any rounding. So
-    // every cell it reaches lies within one cell of the box of the start and `end`, which is on the
-    // grid when `end` is not on its border: the grid's bounds need no test.
+  // One walk, compiled twice: with the grid-bounds test per step, and without it where it cannot
+  // fire (below).
+  const auto walk = [&](auto test_bounds) {
     for (;;) {
-      visit();
+      CellEvidence& evidence = cells[index];
+      if (evidence.stamp != epoch) {
+        evidence.stamp = epoch;
+        // A cell at the lower clamp is already free and a miss cannot move it.
+        if (evidence.log_odds > saturated_free) apply(evidence, static_cast<std::size_t>(index), miss_);
+      }
       const int along_x = ray.advance();
       index += along_x * ray.step_x + (1 - along_x) * row;
+      if constexpr (decltype(test_bounds)::value) {
+        if (static_cast<unsigned>(ray.cell.x) >= width || static_cast<unsigned>(ray.cell.y) >= height) return;
+      }
       if (ray.cell == end) return;
       if (ray.exit_t() > length) return;
     }
-  }
-  for (;;) {
-    visit();
-    const int along_x = ray.advance();
-    index += along_x * ray.step_x + (1 - along_x) * row;
-    if (static_cast<unsigned>(ray.cell.x) >= width || static_cast<unsigned>(ray.cell.y) >= height) return;
-    if (ray.cell == end) return;
-    if (ray.exit_t() > length) return;
-  }
+  };
+  // The walk moves monotonically in x and y from a cell on the grid towards `end`. It stops at
+  // `end`, or, where rounding makes it cross the boundary beyond `end`'s column (row) first, it may
+  // go on in that next column (row) until the parameter passes the length: the far side of that one
+  // column lies a whole cell's parameter beyond the length, far more than any rounding. So every
+  // cell it reaches lies within one cell of the box of the start and `end`, which is on the grid
+  // when `end` is not on its border: then the grid's bounds need no test.
+  if (end.x > 0 && end.y > 0 && end.x < g.width - 1 && end.y < g.height - 1) walk(std::false_type{});
+  else walk(std::true_type{});
 }
 
 void LogOddsMapper::integrate(const LaserScan& scan, const Pose2& sensor_pose) {
