@@ -174,9 +174,6 @@ bool CollisionChecker::stopping_collides(const Costmap& costmap, const Pose2& st
   const double start_separation = footprint_separation(costmap, start, cap);
   const bool start_touches = start_separation < margin;
   const double floor = start_touches ? start_separation - 1e-9 : margin;
-  const auto ramp = [](double value, double goal, double limit) {
-    return value + std::clamp(goal - value, -limit, limit);
-  };
   const double dv = accel_v * step_s, dw = accel_omega * step_s;
   // The command's steps, then as many as braking can take (each step takes dv and dw off).
   const int command_steps = std::max(0, static_cast<int>(std::lround(period_s / step_s)));
@@ -189,9 +186,7 @@ bool CollisionChecker::stopping_collides(const Costmap& costmap, const Pose2& st
   Pose2 pose = start;
   double budget = start_separation - floor;
   for (int k = 0; k < max_steps; ++k) {
-    const Twist goal = k < command_steps ? command : Twist{};
-    now.v = ramp(now.v, goal.v, dv);
-    now.omega = ramp(now.omega, goal.omega, dw);
+    now = ramp_towards(now, k < command_steps ? command : Twist{}, dv, dw);
     const bool stopped = k >= command_steps && now.v == 0.0 && now.omega == 0.0;
     const double mid_yaw = pose.yaw + 0.5 * now.omega * step_s;
     pose.x += now.v * step_s * std::cos(mid_yaw);

@@ -605,8 +605,7 @@ void Simulation::step(const Twist& requested) {
   const RobotDescription& rc = m.cfg.robot;
   const double v_goal = std::isfinite(requested.v) ? clamp_abs(requested.v, rc.max_v) : 0.0;
   const double w_goal = std::isfinite(requested.omega) ? clamp_abs(requested.omega, rc.max_omega) : 0.0;
-  m.command.v += clamp_abs(v_goal - m.command.v, rc.max_accel_v * m.dt);
-  m.command.omega += clamp_abs(w_goal - m.command.omega, rc.max_accel_omega * m.dt);
+  m.command = ramp_towards(m.command, {v_goal, w_goal}, rc.max_accel_v * m.dt, rc.max_accel_omega * m.dt);
 
   // Velocity along the mid-step heading follows the arc's chord; overwriting the whole vector each
   // step also removes any sideways velocity a contact left (no lateral wheel slip).

@@ -1,6 +1,7 @@
 #pragma once
 /// Small value types shared by every module. Frames follow REP-103: x forward, y left, yaw CCW.
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -27,6 +28,14 @@ struct Twist {
   double v = 0.0;
   double omega = 0.0;
 };
+
+/// One step of the drive's velocity ramp: v and omega each move towards `goal` by at most
+/// max_dv (max_dw), the acceleration limit times the step. The simulator applies it at every
+/// physics step, and CollisionChecker::stopping_collides predicts the robot's motion with it.
+inline Twist ramp_towards(const Twist& now, const Twist& goal, double max_dv, double max_dw) {
+  return {now.v + std::clamp(goal.v - now.v, -max_dv, max_dv),
+          now.omega + std::clamp(goal.omega - now.omega, -max_dw, max_dw)};
+}
 
 /// Wraps an angle to (-pi, pi], radians.
 inline double wrap_angle(double a) {
