@@ -1,9 +1,12 @@
 #include <fhdrl/control/recovery.hpp>
 #include <fhdrl/core/error.hpp>
+#include <fhdrl/planning/path_utils.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <optional>
+#include <unordered_set>
 
 namespace fhdrl {
 namespace {
@@ -18,6 +21,8 @@ std::optional<RecoveryOutput::Status> end_status(double remaining, double tolera
 }  // namespace
 
 RecoveryBehavior::~RecoveryBehavior() = default;
+
+void RecoveryBehavior::set_path(const Path&) {}
 
 void SpinConfig::validate() const {
   require(std::isfinite(angle) && angle != 0.0, "SpinConfig.angle", "finite and non-zero", angle);
@@ -129,6 +134,205 @@ RecoveryOutput Wait::update(const ControlInput& in) {
   return out;
 }
 
+void EscapeConfig::validate() const {
+  require(std::isfinite(step) && step > 0.0, "EscapeConfig.step", "finite and > 0", step);
+  require(std::isfinite(turn) && turn > 0.0 && turn <= M_PI / 2.0, "EscapeConfig.turn", "in (0, pi/2]", turn);
+  require(std::isfinite(search_radius) && search_radius >= step, "EscapeConfig.search_radius", ">= step",
+          search_radius);
+  require(max_expansions > 0, "EscapeConfig.max_expansions", "> 0", max_expansions);
+  require(std::isfinite(lookahead) && lookahead > 0.0, "EscapeConfig.lookahead", "finite and > 0", lookahead);
+  require(std::isfinite(align_tolerance) && align_tolerance > 0.0 && align_tolerance < M_PI,
+          "EscapeConfig.align_tolerance", "in (0, pi)", align_tolerance);
+  require(std::isfinite(clear_ahead) && clear_ahead > 0.0, "EscapeConfig.clear_ahead", "finite and > 0", clear_ahead);
+  require(std::isfinite(speed) && speed > 0.0, "EscapeConfig.speed", "finite and > 0", speed);
+  require(std::isfinite(angular_speed) && angular_speed > 0.0, "EscapeConfig.angular_speed", "finite and > 0",
+          angular_speed);
+  require(std::isfinite(linear_accel) && linear_accel > 0.0, "EscapeConfig.linear_accel", "finite and > 0",
+          linear_accel);
+  require(std::isfinite(angular_accel) && angular_accel > 0.0, "EscapeConfig.angular_accel", "finite and > 0",
+          angular_accel);
+  require(max_searches > 0, "EscapeConfig.max_searches", "> 0", max_searches);
+  require(timeout_s > 0.0, "EscapeConfig.timeout_s", "> 0", timeout_s);
+  collision.validate();
+}
+
+namespace {
+
+constexpr double kEscapeDistanceTolerance = 0.005;  // m
+constexpr double kEscapeAngleTolerance = 0.02;      // rad
+
+// The bearing from `from` to the point `lookahead` metres along the path; none without a path or
+// at its end (nothing to face).
+std::optional<double> heading_along(const Path& path, const Vec2& from, double lookahead) {
+  if (path.size() < 2) return std::nullopt;
+  const Vec2 to = carrot_point(path, from, lookahead).point - from;
+  if (to.norm() < 0.05) return std::nullopt;
+  return std::atan2(to.y(), to.x());
+}
+
+Pose2 after(const Pose2& p, const EscapeMove& m) {
+  Pose2 q = p;
+  q.x += m.distance * std::cos(p.yaw);
+  q.y += m.distance * std::sin(p.yaw);
+  q.yaw = wrap_angle(p.yaw + m.angle);
+  return q;
+}
+
+// A velocity towards `target` on a constant-deceleration profile that stops at the end of
+// `remaining`, at most max_speed, at least min_speed, and one control period's ramp from `now`.
+double braking_command(double remaining, double sign, double max_speed, double min_speed, double accel, double now,
+                       double dt) {
+  const double speed = std::clamp(std::sqrt(2.0 * accel * remaining), std::min(min_speed, max_speed), max_speed);
+  const double dv = accel * std::max(dt, 0.0);
+  return std::clamp(sign * speed, now - dv, now + dv);
+}
+
+}  // namespace
+
+Escape::Escape(const EscapeConfig& config) : config_((config.validate(), config)), checker_(config.collision) {}
+
+void Escape::reset() {
+  started_ = false;
+  moves_.clear();
+  next_ = 0;
+  searches_ = 0;
+}
+
+bool Escape::search(const Costmap& costmap, const Pose2& start) {
+  ++searches_;
+  moves_.clear();
+  next_ = 0;
+  const double step = config_.step;
+  const std::optional<double> heading = heading_along(path_, start.position(), config_.lookahead);
+  // Out of the wedge: facing along the path with room ahead, or anywhere the box may turn all the
+  // way round (a controller then turns to its path itself).
+  const auto qualifies = [&](const Pose2& p) {
+    if (heading && std::abs(wrap_angle(p.yaw - *heading)) <= config_.align_tolerance &&
+        !checker_.trajectory_collides(costmap, p, Twist{config_.speed, 0.0}, config_.clear_ahead / config_.speed,
+                                      config_.clear_ahead))
+      return true;
+    return !checker_.rotation_collides(costmap, p, 2.0 * M_PI);
+  };
+  if (qualifies(start)) return true;
+
+  // Poses are told apart by half a step of position and one turn of heading.
+  const double cell = 0.5 * step;
+  const std::int64_t bins = std::max<std::int64_t>(1, std::llround(2.0 * M_PI / config_.turn));
+  const auto key = [&](const Pose2& p) {
+    const std::int64_t ix = std::llround((p.x - start.x) / cell) + (1 << 20);
+    const std::int64_t iy = std::llround((p.y - start.y) / cell) + (1 << 20);
+    const std::int64_t ia = std::llround((wrap_angle(p.yaw - start.yaw) + M_PI) / (2.0 * M_PI) * bins) % bins;
+    return (ix << 42) | (iy << 21) | ia;
+  };
+  struct Node {
+    Pose2 pose;
+    int parent;
+    EscapeMove move;
+  };
+  const EscapeMove kMoves[] = {{step, 0.0}, {-step, 0.0}, {0.0, config_.turn}, {0.0, -config_.turn}};
+  std::vector<Node> nodes{{start, -1, {}}};
+  std::unordered_set<std::int64_t> seen{key(start)};
+  for (std::size_t head = 0; head < nodes.size() && head < static_cast<std::size_t>(config_.max_expansions); ++head) {
+    const Pose2 from = nodes[head].pose;
+    for (const EscapeMove& m : kMoves) {
+      const Pose2 to = after(from, m);
+      if ((to.position() - start.position()).norm() > config_.search_radius) continue;
+      const std::int64_t k = key(to);
+      if (seen.count(k)) continue;
+      const bool blocked =
+          m.distance != 0.0
+              ? checker_.trajectory_collides(costmap, from, Twist{std::copysign(config_.speed, m.distance), 0.0},
+                                             step / config_.speed + 1.0, step)
+              : checker_.rotation_collides(costmap, from, m.angle);
+      if (blocked) continue;  // perhaps reachable another way: not marked seen
+      seen.insert(k);
+      nodes.push_back({to, static_cast<int>(head), m});
+      if (!qualifies(to)) continue;
+      // Found: the moves back to the start, reversed, with consecutive steps of one kind merged.
+      std::vector<EscapeMove> reversed;
+      for (int i = static_cast<int>(nodes.size()) - 1; nodes[i].parent >= 0; i = nodes[i].parent)
+        reversed.push_back(nodes[i].move);
+      for (auto it = reversed.rbegin(); it != reversed.rend(); ++it) {
+        EscapeMove* last = moves_.empty() ? nullptr : &moves_.back();
+        if (last && it->distance * last->distance > 0.0)
+          last->distance += it->distance;
+        else if (last && it->angle * last->angle > 0.0)
+          last->angle += it->angle;
+        else
+          moves_.push_back(*it);
+      }
+      return true;
+    }
+  }
+  return false;
+}
+
+void Escape::begin_move(const Pose2& pose) {
+  move_start_ = pose;
+  last_yaw_ = pose.yaw;
+  turned_ = 0.0;
+}
+
+RecoveryOutput Escape::update(const ControlInput& in) {
+  RecoveryOutput out;
+  if (!started_) {
+    started_ = true;
+    start_time_ = in.time;
+    searches_ = 0;
+    if (in.costmap == nullptr || !search(*in.costmap, in.pose)) {
+      out.status = RecoveryOutput::Status::Failed;  // nothing to plan on, or no way out
+      return out;
+    }
+    begin_move(in.pose);
+  }
+  if (in.time - start_time_ > config_.timeout_s) {
+    out.status = RecoveryOutput::Status::Failed;
+    return out;
+  }
+  double remaining = 0.0;
+  while (next_ < moves_.size()) {
+    const EscapeMove& m = moves_[next_];
+    if (m.distance != 0.0) {
+      remaining = std::abs(m.distance) - (in.pose.position() - move_start_.position()).norm();
+      if (remaining > kEscapeDistanceTolerance) break;
+    } else {
+      turned_ += wrap_angle(in.pose.yaw - last_yaw_);
+      last_yaw_ = in.pose.yaw;
+      remaining = std::abs(m.angle) - (m.angle > 0.0 ? turned_ : -turned_);
+      if (remaining > kEscapeAngleTolerance) break;
+    }
+    ++next_;
+    begin_move(in.pose);
+  }
+  if (next_ == moves_.size()) {
+    out.status = RecoveryOutput::Status::Done;
+    return out;
+  }
+  const EscapeMove m = moves_[next_];
+  const double sign = (m.distance != 0.0 ? m.distance : m.angle) > 0.0 ? 1.0 : -1.0;
+  const bool blocked =
+      m.distance != 0.0
+          ? checker_.trajectory_collides(*in.costmap, in.pose, Twist{sign * config_.speed, 0.0},
+                                         remaining / config_.speed + 1.0, remaining)
+          : checker_.rotation_collides(*in.costmap, in.pose, sign * remaining);
+  if (blocked) {
+    // The map changed, or the robot drifted off the searched poses: search again from here.
+    if (searches_ >= config_.max_searches || !search(*in.costmap, in.pose)) {
+      out.status = RecoveryOutput::Status::Failed;
+      return out;
+    }
+    begin_move(in.pose);
+    if (moves_.empty()) out.status = RecoveryOutput::Status::Done;
+    return out;  // holds still this period; the new moves start on the next
+  }
+  if (m.distance != 0.0)
+    out.command.v = braking_command(remaining, sign, config_.speed, 0.01, config_.linear_accel, in.velocity.v, in.dt);
+  else
+    out.command.omega = braking_command(remaining, sign, config_.angular_speed, 0.1, config_.angular_accel,
+                                        in.velocity.omega, in.dt);
+  return out;
+}
+
 RecoverySequence::RecoverySequence(std::vector<std::unique_ptr<RecoveryBehavior>> behaviours)
     : behaviours_(std::move(behaviours)) {
   for (const auto& b : behaviours_)
@@ -155,15 +359,21 @@ RecoveryOutput RecoverySequence::update(const ControlInput& in) {
   return done;
 }
 
+void RecoverySequence::set_path(const Path& path) {
+  for (auto& b : behaviours_) b->set_path(path);
+}
+
 std::string RecoverySequence::current_name() const {
   return current_ < behaviours_.size() ? behaviours_[current_]->name() : std::string();
 }
 
-RecoverySequence make_default_recovery(const WaitConfig& wait, const BackUpConfig& back_up, const SpinConfig& spin) {
+RecoverySequence make_default_recovery(const WaitConfig& wait, const BackUpConfig& back_up, const SpinConfig& spin,
+                                       const EscapeConfig& escape) {
   std::vector<std::unique_ptr<RecoveryBehavior>> behaviours;
   behaviours.push_back(std::make_unique<Wait>(wait));
   behaviours.push_back(std::make_unique<BackUp>(back_up));
   behaviours.push_back(std::make_unique<Spin>(spin));
+  behaviours.push_back(std::make_unique<Escape>(escape));
   return RecoverySequence(std::move(behaviours));
 }
 

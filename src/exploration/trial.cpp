@@ -578,6 +578,7 @@ struct ExplorationTrial::Impl {
   void start_recovery(bool start_blocked = false) {
     result.recovery_events.push_back({sim.time(), sim.pose().position(), start_blocked});
     recovery.reset();
+    recovery.set_path(start_blocked ? Path{} : plan);
     ++result.recoveries;
     mode = Mode::Recovering;
   }

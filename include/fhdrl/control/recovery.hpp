@@ -1,5 +1,6 @@
 #pragma once
-/// Recovery behaviours run when the robot is stuck (Nav2's spin, back_up and wait), and a sequence of them.
+/// Recovery behaviours run when the robot is stuck (Nav2's spin, back_up and wait, and an escape
+/// that plans short moves out of a wedge), and a sequence of them.
 #include <fhdrl/control/collision_checker.hpp>
 #include <fhdrl/control/controller.hpp>
 
@@ -26,6 +27,9 @@ class RecoveryBehavior {
   virtual void reset() = 0;
   /// One control step; the command is in the robot frame (m/s, rad/s).
   virtual RecoveryOutput update(const ControlInput& in) = 0;
+  /// The global plan the robot was following (map frame, metres), or an empty one; a behaviour
+  /// that aims somewhere reads it. The default ignores it.
+  virtual void set_path(const Path& path);
 };
 
 struct SpinConfig {
@@ -118,6 +122,71 @@ class Wait final : public RecoveryBehavior {
   double start_time_ = 0.0;
 };
 
+struct EscapeConfig {
+  double step = 0.05;             ///< m, one straight move (forward or back) of the search
+  double turn = 0.2;              ///< rad, one turn in place of the search
+  double search_radius = 0.4;     ///< m from the start that the search may take the robot's centre
+  int max_expansions = 3000;      ///< poses the search expands before it gives up
+  double lookahead = 0.5;         ///< m along the path to the point whose bearing is the heading to reach
+  double align_tolerance = 0.35;  ///< rad of heading error that counts as facing along the path
+  double clear_ahead = 0.1;       ///< m that a pose facing along the path must be able to drive forward
+  double speed = 0.05;            ///< m/s of a straight move, magnitude
+  double angular_speed = 0.5;     ///< rad/s of a turn, magnitude
+  double linear_accel = 2.5;      ///< m/s^2
+  double angular_accel = 3.2;     ///< rad/s^2
+  int max_searches = 3;           ///< searches (the first and re-searches after a blocked move)
+  double timeout_s = 60.0;        ///< s, then Failed
+  CollisionCheckConfig collision;
+
+  /// Throws ParameterError naming the field and the bad value.
+  void validate() const;
+};
+
+/// One move of an escape, robot frame: a straight drive (distance, metres, negative backwards) or a
+/// turn in place (angle, radians, positive CCW); the other field is 0.
+struct EscapeMove {
+  double distance = 0.0;
+  double angle = 0.0;
+};
+
+/// Gets the robot out of a wedge: a pose where its box can drive but not turn, so neither a path
+/// follower, back_up nor spin moves it. Searches (breadth first, on the costmap with the same
+/// footprint checks as the controllers) for the fewest short moves (straight steps forward or
+/// back, turns either way, within search_radius) to a pose that faces along the path (within
+/// align_tolerance of the bearing to the point lookahead metres along it) with clear_ahead metres
+/// clear in front, or without a path, a pose from which a whole turn is clear; then drives them
+/// slowly. A move found blocked on the way triggers a new search from where the robot is. Done
+/// at once when the start already qualifies; Failed when no such pose is found.
+class Escape final : public RecoveryBehavior {
+ public:
+  /// Throws ParameterError if the config is invalid.
+  explicit Escape(const EscapeConfig& config = {});
+  std::string name() const override { return "escape"; }
+  void reset() override;
+  void set_path(const Path& path) override { path_ = path; }
+  RecoveryOutput update(const ControlInput& in) override;
+  /// The moves of the last search, consecutive steps of one kind merged, in order.
+  const std::vector<EscapeMove>& moves() const { return moves_; }
+  /// Searches run since the last reset().
+  int searches() const { return searches_; }
+
+ private:
+  bool search(const Costmap& costmap, const Pose2& start);
+  void begin_move(const Pose2& pose);
+
+  EscapeConfig config_;
+  CollisionChecker checker_;
+  Path path_;
+  std::vector<EscapeMove> moves_;
+  std::size_t next_ = 0;  ///< index of the move being driven
+  bool started_ = false;
+  int searches_ = 0;
+  double start_time_ = 0.0;
+  Pose2 move_start_;
+  double last_yaw_ = 0.0;
+  double turned_ = 0.0;
+};
+
 /// Runs behaviours in order. A behaviour that fails is recorded and the next one starts; the
 /// sequence is Done once every behaviour has ended. It never reports Failed itself: the caller
 /// reads outcomes() (e.g. to blacklist the goal when nothing helped).
@@ -128,6 +197,8 @@ class RecoverySequence {
 
   /// Restarts from the first behaviour.
   void reset();
+  /// Hands the plan (map frame, metres; empty for none) to every behaviour.
+  void set_path(const Path& path);
   /// One control step (robot-frame command, m/s and rad/s); status Running or Done.
   RecoveryOutput update(const ControlInput& in);
 
@@ -146,8 +217,8 @@ class RecoverySequence {
   std::size_t current_ = 0;
 };
 
-/// The usual order: wait, then back up, then spin.
+/// The usual order: wait, then back up, then spin, then escape.
 RecoverySequence make_default_recovery(const WaitConfig& wait = {}, const BackUpConfig& back_up = {},
-                                       const SpinConfig& spin = {});
+                                       const SpinConfig& spin = {}, const EscapeConfig& escape = {});
 
 }  // namespace fhdrl
