@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdint>
 #include <optional>
+#include <queue>
+#include <utility>
 #include <unordered_set>
 
 namespace fhdrl {
@@ -143,7 +145,7 @@ void EscapeConfig::validate() const {
   require(std::isfinite(lookahead) && lookahead > 0.0, "EscapeConfig.lookahead", "finite and > 0", lookahead);
   require(std::isfinite(align_tolerance) && align_tolerance > 0.0 && align_tolerance < M_PI,
           "EscapeConfig.align_tolerance", "in (0, pi)", align_tolerance);
-  require(std::isfinite(clear_ahead) && clear_ahead > 0.0, "EscapeConfig.clear_ahead", "finite and > 0", clear_ahead);
+  require(std::isfinite(progress) && progress > 0.0, "EscapeConfig.progress", "finite and > 0", progress);
   require(std::isfinite(speed) && speed > 0.0, "EscapeConfig.speed", "finite and > 0", speed);
   require(std::isfinite(angular_speed) && angular_speed > 0.0, "EscapeConfig.angular_speed", "finite and > 0",
           angular_speed);
@@ -160,15 +162,6 @@ namespace {
 
 constexpr double kEscapeDistanceTolerance = 0.005;  // m
 constexpr double kEscapeAngleTolerance = 0.02;      // rad
-
-// The bearing from `from` to the point `lookahead` metres along the path; none without a path or
-// at its end (nothing to face).
-std::optional<double> heading_along(const Path& path, const Vec2& from, double lookahead) {
-  if (path.size() < 2) return std::nullopt;
-  const Vec2 to = carrot_point(path, from, lookahead).point - from;
-  if (to.norm() < 0.05) return std::nullopt;
-  return std::atan2(to.y(), to.x());
-}
 
 Pose2 after(const Pose2& p, const EscapeMove& m) {
   Pose2 q = p;
@@ -203,15 +196,39 @@ bool Escape::search(const Costmap& costmap, const Pose2& start) {
   moves_.clear();
   next_ = 0;
   const double step = config_.step;
-  const std::optional<double> heading = heading_along(path_, start.position(), config_.lookahead);
-  // Out of the wedge: facing along the path with room ahead, or anywhere the box may turn all the
-  // way round (a controller then turns to its path itself).
+
+  // With a path: a pose `progress` metres further along it than the start (or near its end), that
+  // faces the point `lookahead` metres beyond, which is what a path follower steers at. Without
+  // one: a pose from which the box may turn all the way round.
+  const bool along_path = path_.size() >= 2;
+  std::vector<double> arc(path_.size(), 0.0);
+  for (std::size_t i = 1; i < path_.size(); ++i) arc[i] = arc[i - 1] + (path_[i] - path_[i - 1]).norm();
+  std::size_t first = 0, window = 1;
+  double goal_along = 0.0;
+  const auto along = [&](const Vec2& p) {
+    const PathProjection proj = project_onto_path(path_, p, first, window);
+    return arc[proj.segment] + proj.t * (arc[std::min(proj.segment + 1, arc.size() - 1)] - arc[proj.segment]);
+  };
+  if (along_path) {
+    first = project_onto_path(path_, start.position()).segment;
+    const double reach = arc[first] + config_.search_radius + config_.progress + config_.lookahead + 1.0;
+    const std::size_t last = static_cast<std::size_t>(std::upper_bound(arc.begin(), arc.end(), reach) - arc.begin());
+    window = std::max<std::size_t>(1, last - first);
+    goal_along = std::min(along(start.position()) + config_.progress, arc.back() - 0.05);
+  }
+  const auto heading_error = [&](const Pose2& p) {
+    const Vec2 to = carrot_point(path_, p.position(), config_.lookahead, first, window).point - p.position();
+    return to.norm() < 0.1 ? 0.0 : wrap_angle(std::atan2(to.y(), to.x()) - p.yaw);  // at the end: any heading
+  };
   const auto qualifies = [&](const Pose2& p) {
-    if (heading && std::abs(wrap_angle(p.yaw - *heading)) <= config_.align_tolerance &&
-        !checker_.trajectory_collides(costmap, p, Twist{config_.speed, 0.0}, config_.clear_ahead / config_.speed,
-                                      config_.clear_ahead))
-      return true;
-    return !checker_.rotation_collides(costmap, p, 2.0 * M_PI);
+    if (!along_path) return !checker_.rotation_collides(costmap, p, 2.0 * M_PI);
+    return along(p.position()) >= goal_along - 1e-9 && std::abs(heading_error(p)) <= config_.align_tolerance;
+  };
+  // Moves still needed at least: a step gains at most `step` along the path, a turn `turn` of heading.
+  const auto estimate = [&](const Pose2& p) {
+    if (!along_path) return 0.0;
+    return std::max(0.0, goal_along - along(p.position())) / step +
+           std::max(0.0, std::abs(heading_error(p)) - config_.align_tolerance) / config_.turn;
   };
   if (qualifies(start)) return true;
 
@@ -227,12 +244,19 @@ bool Escape::search(const Costmap& costmap, const Pose2& start) {
   struct Node {
     Pose2 pose;
     int parent;
+    int moves;
     EscapeMove move;
   };
+  // A*: every move costs one, the estimate above guides it towards the target.
+  using Entry = std::pair<double, int>;  // moves so far plus estimate, node
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
   const EscapeMove kMoves[] = {{step, 0.0}, {-step, 0.0}, {0.0, config_.turn}, {0.0, -config_.turn}};
-  std::vector<Node> nodes{{start, -1, {}}};
+  std::vector<Node> nodes{{start, -1, 0, {}}};
   std::unordered_set<std::int64_t> seen{key(start)};
-  for (std::size_t head = 0; head < nodes.size() && head < static_cast<std::size_t>(config_.max_expansions); ++head) {
+  open.push({estimate(start), 0});
+  for (int expanded = 0; !open.empty() && expanded < config_.max_expansions; ++expanded) {
+    const int head = open.top().second;
+    open.pop();
     const Pose2 from = nodes[head].pose;
     for (const EscapeMove& m : kMoves) {
       const Pose2 to = after(from, m);
@@ -246,12 +270,15 @@ bool Escape::search(const Costmap& costmap, const Pose2& start) {
               : checker_.rotation_collides(costmap, from, m.angle);
       if (blocked) continue;  // perhaps reachable another way: not marked seen
       seen.insert(k);
-      nodes.push_back({to, static_cast<int>(head), m});
-      if (!qualifies(to)) continue;
+      const int index = static_cast<int>(nodes.size());
+      nodes.push_back({to, head, nodes[head].moves + 1, m});
+      if (!qualifies(to)) {
+        open.push({nodes[index].moves + estimate(to), index});
+        continue;
+      }
       // Found: the moves back to the start, reversed, with consecutive steps of one kind merged.
       std::vector<EscapeMove> reversed;
-      for (int i = static_cast<int>(nodes.size()) - 1; nodes[i].parent >= 0; i = nodes[i].parent)
-        reversed.push_back(nodes[i].move);
+      for (int i = index; nodes[i].parent >= 0; i = nodes[i].parent) reversed.push_back(nodes[i].move);
       for (auto it = reversed.rbegin(); it != reversed.rend(); ++it) {
         EscapeMove* last = moves_.empty() ? nullptr : &moves_.back();
         if (last && it->distance * last->distance > 0.0)
@@ -368,12 +395,12 @@ std::string RecoverySequence::current_name() const {
 }
 
 RecoverySequence make_default_recovery(const WaitConfig& wait, const BackUpConfig& back_up, const SpinConfig& spin,
-                                       const EscapeConfig& escape) {
+                                       const std::optional<EscapeConfig>& escape) {
   std::vector<std::unique_ptr<RecoveryBehavior>> behaviours;
   behaviours.push_back(std::make_unique<Wait>(wait));
   behaviours.push_back(std::make_unique<BackUp>(back_up));
   behaviours.push_back(std::make_unique<Spin>(spin));
-  behaviours.push_back(std::make_unique<Escape>(escape));
+  if (escape) behaviours.push_back(std::make_unique<Escape>(*escape));
   return RecoverySequence(std::move(behaviours));
 }
 

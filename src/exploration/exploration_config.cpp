@@ -307,6 +307,7 @@ void add_loop_fields(FieldTable& t, LoopConfig& l) {
   t.add("loop", "completion_min_rate", l.completion_min_rate);
   t.add("loop", "return_to_start", l.return_to_start);
   t.add("loop", "stopping_guard", l.stopping_guard);
+  t.add("loop", "escape", l.escape);
   t.add("loop", "moving_obstacle_delay_s", l.moving_obstacle_delay_s);
   t.add("loop", "moving_obstacle_patience_s", l.moving_obstacle_patience_s);
   t.add("loop", "moving_obstacle_wait_s", l.moving_obstacle_wait_s);

@@ -122,7 +122,8 @@ struct ExplorationTrial::Impl {
         selector(chooser ? std::move(chooser) : make_selector(config.selector, config.heuristic)),
         planner(config.planner),
         controller(ctrl ? std::move(ctrl) : std::make_unique<RegulatedPurePursuit>(config.controller)),
-        recovery(make_default_recovery()),
+        recovery(make_default_recovery({}, {}, {}, config.loop.escape ? std::optional<EscapeConfig>(EscapeConfig{})
+                                                                      : std::nullopt)),
         area(truth, start, config.inflation),
         eraser(truth.geometry, config.mapping, config.moved_obstacles),
         shield(config.shield, CommandLimits{config.controller.max_linear_vel, config.controller.max_linear_vel,
@@ -715,7 +716,10 @@ struct ExplorationTrial::Impl {
       command = out.command;
       if (out.status != RecoveryOutput::Status::Running) {
         mode = Mode::Idle;
-        if (goal) make_plan(t);
+        if (goal) {
+          goal->last_progress = t;  // the controller gets its full progress_timeout_s again
+          make_plan(t);
+        }
       }
       return;
     }

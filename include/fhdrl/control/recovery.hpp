@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -125,11 +126,11 @@ class Wait final : public RecoveryBehavior {
 struct EscapeConfig {
   double step = 0.05;             ///< m, one straight move (forward or back) of the search
   double turn = 0.2;              ///< rad, one turn in place of the search
-  double search_radius = 0.4;     ///< m from the start that the search may take the robot's centre
-  int max_expansions = 3000;      ///< poses the search expands before it gives up
-  double lookahead = 0.5;         ///< m along the path to the point whose bearing is the heading to reach
-  double align_tolerance = 0.35;  ///< rad of heading error that counts as facing along the path
-  double clear_ahead = 0.1;       ///< m that a pose facing along the path must be able to drive forward
+  double search_radius = 0.5;     ///< m from the start that the search may take the robot's centre
+  int max_expansions = 5000;      ///< poses the search expands before it gives up
+  double progress = 0.25;         ///< m further along the path that the escape must get the robot
+  double lookahead = 0.5;         ///< m along the path beyond the robot to the point it must face
+  double align_tolerance = 0.35;  ///< rad of heading error that counts as facing that point
   double speed = 0.05;            ///< m/s of a straight move, magnitude
   double angular_speed = 0.5;     ///< rad/s of a turn, magnitude
   double linear_accel = 2.5;      ///< m/s^2
@@ -149,14 +150,15 @@ struct EscapeMove {
   double angle = 0.0;
 };
 
-/// Gets the robot out of a wedge: a pose where its box can drive but not turn, so neither a path
-/// follower, back_up nor spin moves it. Searches (breadth first, on the costmap with the same
-/// footprint checks as the controllers) for the fewest short moves (straight steps forward or
-/// back, turns either way, within search_radius) to a pose that faces along the path (within
-/// align_tolerance of the bearing to the point lookahead metres along it) with clear_ahead metres
-/// clear in front, or without a path, a pose from which a whole turn is clear; then drives them
-/// slowly. A move found blocked on the way triggers a new search from where the robot is. Done
-/// at once when the start already qualifies; Failed when no such pose is found.
+/// Gets the robot out of a wedge: a pose where its box can drive but not turn, or where the path
+/// follower's next arc is blocked and it faces the path too well to spin, so that neither the
+/// controller, back_up nor spin moves it. Searches (A*, on the costmap, with the controllers' own
+/// footprint checks) for the fewest short moves, straight steps forward or back and turns either
+/// way within search_radius, to a pose `progress` metres further along the path that faces the
+/// point `lookahead` metres beyond it (within align_tolerance), or without a path, to a pose
+/// from which the box may turn all the way round; then drives them slowly. A move found blocked on
+/// the way starts a new search from where the robot is. Done at once when the start already
+/// qualifies; Failed when no such pose is found.
 class Escape final : public RecoveryBehavior {
  public:
   /// Throws ParameterError if the config is invalid.
@@ -217,8 +219,9 @@ class RecoverySequence {
   std::size_t current_ = 0;
 };
 
-/// The usual order: wait, then back up, then spin, then escape.
+/// The usual order: wait, then back up, then spin, then escape (left out when `escape` is empty).
 RecoverySequence make_default_recovery(const WaitConfig& wait = {}, const BackUpConfig& back_up = {},
-                                       const SpinConfig& spin = {}, const EscapeConfig& escape = {});
+                                       const SpinConfig& spin = {},
+                                       const std::optional<EscapeConfig>& escape = EscapeConfig{});
 
 }  // namespace fhdrl
