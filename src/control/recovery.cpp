@@ -180,6 +180,72 @@ double braking_command(double remaining, double sign, double max_speed, double m
   return std::clamp(sign * speed, now - dv, now + dv);
 }
 
+// What an escape aims for. With a path: a pose `progress` metres further along it than the start
+// (or near its end) that faces the point `lookahead` metres beyond, which is what a path follower
+// steers at. Without one: a pose from which the box may turn all the way round.
+class EscapeTarget {
+ public:
+  EscapeTarget(const Path& path, const Pose2& start, const EscapeConfig& config, const CollisionChecker& checker,
+               const Costmap& costmap)
+      : path_(path), config_(config), checker_(checker), costmap_(costmap), arc_(path.size(), 0.0) {
+    if (path.size() < 2) return;
+    for (std::size_t i = 1; i < path.size(); ++i) arc_[i] = arc_[i - 1] + (path[i] - path[i - 1]).norm();
+    // Only the part of the path the search can reach is projected onto, so one that loops back
+    // past the robot later is not mistaken for progress.
+    first_ = project_onto_path(path, start.position()).segment;
+    const double reach = arc_[first_] + config.search_radius + config.progress + config.lookahead + 1.0;
+    const auto last = static_cast<std::size_t>(std::upper_bound(arc_.begin(), arc_.end(), reach) - arc_.begin());
+    window_ = std::max<std::size_t>(1, last - first_);
+    goal_along_ = std::min(along(start.position()) + config.progress, arc_.back() - 0.05);
+  }
+
+  bool reached(const Pose2& p) const {
+    if (path_.size() < 2) return !checker_.rotation_collides(costmap_, p, 2.0 * M_PI);
+    return along(p.position()) >= goal_along_ - 1e-9 && std::abs(heading_error(p)) <= config_.align_tolerance;
+  }
+
+  /// Moves still needed at least: a step gains at most `step` along the path, a turn `turn` of heading.
+  double estimate(const Pose2& p) const {
+    if (path_.size() < 2) return 0.0;
+    return std::max(0.0, goal_along_ - along(p.position())) / config_.step +
+           std::max(0.0, std::abs(heading_error(p)) - config_.align_tolerance) / config_.turn;
+  }
+
+ private:
+  double along(const Vec2& p) const {
+    const PathProjection proj = project_onto_path(path_, p, first_, window_);
+    const std::size_t next = std::min(proj.segment + 1, arc_.size() - 1);
+    return arc_[proj.segment] + proj.t * (arc_[next] - arc_[proj.segment]);
+  }
+
+  double heading_error(const Pose2& p) const {
+    const Vec2 to = carrot_point(path_, p.position(), config_.lookahead, first_, window_).point - p.position();
+    return to.norm() < 0.1 ? 0.0 : wrap_angle(std::atan2(to.y(), to.x()) - p.yaw);  // at the end: any heading
+  }
+
+  const Path& path_;
+  const EscapeConfig& config_;
+  const CollisionChecker& checker_;
+  const Costmap& costmap_;
+  std::vector<double> arc_;  ///< arc length at each vertex
+  std::size_t first_ = 0, window_ = 1;
+  double goal_along_ = 0.0;
+};
+
+// The moves in order, consecutive steps of one kind and sign merged into one.
+std::vector<EscapeMove> merged(const std::vector<EscapeMove>& moves) {
+  std::vector<EscapeMove> out;
+  for (const EscapeMove& m : moves) {
+    if (!out.empty() && m.distance * out.back().distance > 0.0)
+      out.back().distance += m.distance;
+    else if (!out.empty() && m.angle * out.back().angle > 0.0)
+      out.back().angle += m.angle;
+    else
+      out.push_back(m);
+  }
+  return out;
+}
+
 }  // namespace
 
 Escape::Escape(const EscapeConfig& config) : config_((config.validate(), config)), checker_(config.collision) {}
@@ -195,44 +261,11 @@ bool Escape::search(const Costmap& costmap, const Pose2& start) {
   ++searches_;
   moves_.clear();
   next_ = 0;
-  const double step = config_.step;
-
-  // With a path: a pose `progress` metres further along it than the start (or near its end), that
-  // faces the point `lookahead` metres beyond, which is what a path follower steers at. Without
-  // one: a pose from which the box may turn all the way round.
-  const bool along_path = path_.size() >= 2;
-  std::vector<double> arc(path_.size(), 0.0);
-  for (std::size_t i = 1; i < path_.size(); ++i) arc[i] = arc[i - 1] + (path_[i] - path_[i - 1]).norm();
-  std::size_t first = 0, window = 1;
-  double goal_along = 0.0;
-  const auto along = [&](const Vec2& p) {
-    const PathProjection proj = project_onto_path(path_, p, first, window);
-    return arc[proj.segment] + proj.t * (arc[std::min(proj.segment + 1, arc.size() - 1)] - arc[proj.segment]);
-  };
-  if (along_path) {
-    first = project_onto_path(path_, start.position()).segment;
-    const double reach = arc[first] + config_.search_radius + config_.progress + config_.lookahead + 1.0;
-    const std::size_t last = static_cast<std::size_t>(std::upper_bound(arc.begin(), arc.end(), reach) - arc.begin());
-    window = std::max<std::size_t>(1, last - first);
-    goal_along = std::min(along(start.position()) + config_.progress, arc.back() - 0.05);
-  }
-  const auto heading_error = [&](const Pose2& p) {
-    const Vec2 to = carrot_point(path_, p.position(), config_.lookahead, first, window).point - p.position();
-    return to.norm() < 0.1 ? 0.0 : wrap_angle(std::atan2(to.y(), to.x()) - p.yaw);  // at the end: any heading
-  };
-  const auto qualifies = [&](const Pose2& p) {
-    if (!along_path) return !checker_.rotation_collides(costmap, p, 2.0 * M_PI);
-    return along(p.position()) >= goal_along - 1e-9 && std::abs(heading_error(p)) <= config_.align_tolerance;
-  };
-  // Moves still needed at least: a step gains at most `step` along the path, a turn `turn` of heading.
-  const auto estimate = [&](const Pose2& p) {
-    if (!along_path) return 0.0;
-    return std::max(0.0, goal_along - along(p.position())) / step +
-           std::max(0.0, std::abs(heading_error(p)) - config_.align_tolerance) / config_.turn;
-  };
-  if (qualifies(start)) return true;
+  const EscapeTarget target(path_, start, config_, checker_, costmap);
+  if (target.reached(start)) return true;
 
   // Poses are told apart by half a step of position and one turn of heading.
+  const double step = config_.step;
   const double cell = 0.5 * step;
   const std::int64_t bins = std::max<std::int64_t>(1, std::llround(2.0 * M_PI / config_.turn));
   const auto key = [&](const Pose2& p) {
@@ -247,13 +280,13 @@ bool Escape::search(const Costmap& costmap, const Pose2& start) {
     int moves;
     EscapeMove move;
   };
-  // A*: every move costs one, the estimate above guides it towards the target.
+  // A*: every move costs one, the target's estimate guides the search towards it.
   using Entry = std::pair<double, int>;  // moves so far plus estimate, node
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
   const EscapeMove kMoves[] = {{step, 0.0}, {-step, 0.0}, {0.0, config_.turn}, {0.0, -config_.turn}};
   std::vector<Node> nodes{{start, -1, 0, {}}};
   std::unordered_set<std::int64_t> seen{key(start)};
-  open.push({estimate(start), 0});
+  open.push({target.estimate(start), 0});
   for (int expanded = 0; !open.empty() && expanded < config_.max_expansions; ++expanded) {
     const int head = open.top().second;
     open.pop();
@@ -272,22 +305,14 @@ bool Escape::search(const Costmap& costmap, const Pose2& start) {
       seen.insert(k);
       const int index = static_cast<int>(nodes.size());
       nodes.push_back({to, head, nodes[head].moves + 1, m});
-      if (!qualifies(to)) {
-        open.push({nodes[index].moves + estimate(to), index});
+      if (!target.reached(to)) {
+        open.push({nodes[index].moves + target.estimate(to), index});
         continue;
       }
-      // Found: the moves back to the start, reversed, with consecutive steps of one kind merged.
-      std::vector<EscapeMove> reversed;
-      for (int i = index; nodes[i].parent >= 0; i = nodes[i].parent) reversed.push_back(nodes[i].move);
-      for (auto it = reversed.rbegin(); it != reversed.rend(); ++it) {
-        EscapeMove* last = moves_.empty() ? nullptr : &moves_.back();
-        if (last && it->distance * last->distance > 0.0)
-          last->distance += it->distance;
-        else if (last && it->angle * last->angle > 0.0)
-          last->angle += it->angle;
-        else
-          moves_.push_back(*it);
-      }
+      std::vector<EscapeMove> found;  // back to the start, then reversed
+      for (int i = index; nodes[i].parent >= 0; i = nodes[i].parent) found.push_back(nodes[i].move);
+      std::reverse(found.begin(), found.end());
+      moves_ = merged(found);
       return true;
     }
   }
