@@ -385,19 +385,27 @@ RecoveryOutput Escape::update(const ControlInput& in) {
   return out;
 }
 
-RecoverySequence::RecoverySequence(std::vector<std::unique_ptr<RecoveryBehavior>> behaviours)
-    : behaviours_(std::move(behaviours)) {
+RecoverySequence::RecoverySequence(std::vector<std::unique_ptr<RecoveryBehavior>> behaviours,
+                                   std::unique_ptr<RecoveryBehavior> last_resort)
+    : behaviours_(std::move(behaviours)), last_resort_(std::move(last_resort)) {
   for (const auto& b : behaviours_)
     if (!b) throw ParameterError("RecoverySequence.behaviours", "must not hold a null behaviour");
 }
 
 void RecoverySequence::reset() {
   for (auto& b : behaviours_) b->reset();
+  if (last_resort_) last_resort_->reset();
   outcomes_.clear();
   current_ = 0;
+  started_ = false;
+  last_resort_state_ = LastResort::Pending;
 }
 
 RecoveryOutput RecoverySequence::update(const ControlInput& in) {
+  if (!started_) {
+    started_ = true;
+    start_pose_ = in.pose;
+  }
   while (current_ < behaviours_.size()) {
     const RecoveryOutput out = behaviours_[current_]->update(in);
     if (out.status == RecoveryOutput::Status::Running) return out;
@@ -406,6 +414,18 @@ RecoveryOutput RecoverySequence::update(const ControlInput& in) {
     // The next behaviour starts in this same step, so no control period is wasted on a zero command.
     if (current_ < behaviours_.size()) behaviours_[current_]->reset();
   }
+  if (last_resort_state_ == LastResort::Pending) {
+    constexpr double kUnmovedM = 0.01, kUnmovedRad = 0.05;
+    const bool unmoved = (in.pose.position() - start_pose_.position()).norm() < kUnmovedM &&
+                         std::abs(wrap_angle(in.pose.yaw - start_pose_.yaw)) < kUnmovedRad;
+    last_resort_state_ = last_resort_ && unmoved ? LastResort::Running : LastResort::Skipped;
+  }
+  if (last_resort_state_ == LastResort::Running) {
+    const RecoveryOutput out = last_resort_->update(in);
+    if (out.status == RecoveryOutput::Status::Running) return out;
+    outcomes_.push_back(out.status);
+    last_resort_state_ = LastResort::Ended;
+  }
   RecoveryOutput done;
   done.status = RecoveryOutput::Status::Done;
   return done;
@@ -413,10 +433,12 @@ RecoveryOutput RecoverySequence::update(const ControlInput& in) {
 
 void RecoverySequence::set_path(const Path& path) {
   for (auto& b : behaviours_) b->set_path(path);
+  if (last_resort_) last_resort_->set_path(path);
 }
 
 std::string RecoverySequence::current_name() const {
-  return current_ < behaviours_.size() ? behaviours_[current_]->name() : std::string();
+  if (current_ < behaviours_.size()) return behaviours_[current_]->name();
+  return last_resort_state_ == LastResort::Running ? last_resort_->name() : std::string();
 }
 
 RecoverySequence make_default_recovery(const WaitConfig& wait, const BackUpConfig& back_up, const SpinConfig& spin,
@@ -425,8 +447,7 @@ RecoverySequence make_default_recovery(const WaitConfig& wait, const BackUpConfi
   behaviours.push_back(std::make_unique<Wait>(wait));
   behaviours.push_back(std::make_unique<BackUp>(back_up));
   behaviours.push_back(std::make_unique<Spin>(spin));
-  if (escape) behaviours.push_back(std::make_unique<Escape>(*escape));
-  return RecoverySequence(std::move(behaviours));
+  return RecoverySequence(std::move(behaviours), escape ? std::make_unique<Escape>(*escape) : nullptr);
 }
 
 }  // namespace fhdrl

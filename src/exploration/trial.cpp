@@ -716,10 +716,7 @@ struct ExplorationTrial::Impl {
       command = out.command;
       if (out.status != RecoveryOutput::Status::Running) {
         mode = Mode::Idle;
-        if (goal) {
-          goal->last_progress = t;  // the controller gets its full progress_timeout_s again
-          make_plan(t);
-        }
+        if (goal) make_plan(t);
       }
       return;
     }

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -337,16 +338,51 @@ TEST(RecoverySequence, RunsInOrderAndRecordsFailures) {
   EXPECT_TRUE(seq.outcomes().empty());
 }
 
+TEST(RecoverySequence, RunsTheLastResortOnlyWhenNothingMovedTheRobot) {
+  using Status = RecoveryOutput::Status;
+  for (const bool moves : {false, true}) {
+    std::vector<std::string> log;
+    std::vector<std::unique_ptr<RecoveryBehavior>> b;
+    // Turning at 0.1 rad/s for 1.5 s moves the robot 0.15 rad; failing at once moves it not at all.
+    b.push_back(std::make_unique<Scripted>("a", moves ? 30 : 1, moves ? Status::Done : Status::Failed, &log));
+    RecoverySequence seq(std::move(b), std::make_unique<Scripted>("last", 2, Status::Done, &log));
+    std::vector<std::string> names;
+    EXPECT_EQ(run(seq, Pose2{}, 10.0, nullptr, nullptr, &names).status, Status::Done);
+    const bool ran = std::find(log.begin(), log.end(), "last") != log.end();
+    EXPECT_EQ(ran, !moves) << moves;
+    EXPECT_EQ(seq.outcomes().size(), moves ? 1u : 2u);
+    if (!moves) EXPECT_EQ(names, (std::vector<std::string>{"last", ""}));
+  }
+}
+
+// A robot wedged where it can neither back up nor turn (a corridor too narrow to turn in, a dead
+// end behind): the default sequence's back-up and spin fail, so the escape runs and gets it out.
+TEST(RecoverySequence, DefaultEscapesAWedgeWhereBackUpAndSpinFail) {
+  Costmap cm = narrow_corridor(false);
+  for (int x = 10; x <= 20; ++x) cm.at({x, 12}) = Costmap::kLethal;  // a dead end at y 0.60..0.65
+  RecoverySequence seq = make_default_recovery(WaitConfig{0.5});
+  std::vector<std::string> names;
+  // The 0.21 m disc reaches 1 cm into the dead end, so backing up is refused.
+  const RunResult r = run(seq, Pose2{0.775, 0.85, M_PI / 2}, 120.0, &cm, nullptr, &names);
+  EXPECT_EQ(r.status, RecoveryOutput::Status::Done);
+  EXPECT_EQ(names, (std::vector<std::string>{"wait", "escape", ""}));
+  EXPECT_EQ(seq.outcomes(), (std::vector<RecoveryOutput::Status>{RecoveryOutput::Status::Done,
+                                                                  RecoveryOutput::Status::Failed,
+                                                                  RecoveryOutput::Status::Failed,
+                                                                  RecoveryOutput::Status::Done}));
+  EXPECT_GT(r.pose.y, 1.0);  // out of the corridor, where it may turn round
+}
+
 TEST(RecoverySequence, DefaultIsWaitBackUpSpinEscape) {
   const Costmap cm(GridGeometry{60, 40, 0.05, {0.0, 0.0}}, 0);
   RecoverySequence seq = make_default_recovery(WaitConfig{0.5});
   std::vector<std::string> names;
   const RunResult r = run(seq, Pose2{1.5, 1.0, 0.0}, 30.0, &cm, nullptr, &names);
   EXPECT_EQ(r.status, RecoveryOutput::Status::Done);
-  // In the open with no path, the escape has nothing to do: it ends in the step the spin ends.
+  // The back-up and the spin moved the robot: the escape, the last resort, does not run.
   EXPECT_EQ(names, (std::vector<std::string>{"wait", "back_up", "spin", ""}));
-  ASSERT_EQ(seq.size(), 4u);
-  EXPECT_EQ(seq.outcomes(), std::vector<RecoveryOutput::Status>(4, RecoveryOutput::Status::Done));
+  ASSERT_EQ(seq.size(), 3u);
+  EXPECT_EQ(seq.outcomes(), std::vector<RecoveryOutput::Status>(3, RecoveryOutput::Status::Done));
   EXPECT_NEAR(r.pose.x, 1.35, 0.01);
   EXPECT_NEAR(wrap_angle(r.pose.yaw - M_PI / 2), 0.0, 0.05);
 }

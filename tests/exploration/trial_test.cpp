@@ -312,22 +312,9 @@ class StuckController final : public Controller {
   void reset() override {}
 };
 
-// The escape recovery drives along the path itself, slowly: with it a controller that never moves
-// still gets the robot through both rooms, one recovery after another.
-TEST(FailureModes, TheEscapeCarriesARobotWhoseControllerNeverMoves) {
-  const OccupancyGrid world = two_rooms();
-  ExplorationConfig config = fast_config();
-  ExplorationTrial trial(world, config, {1.0, 2.0, 0.0}, 1, std::make_unique<StuckController>());
-  const TrialResult& r = trial.run();
-  EXPECT_TRUE(r.completed) << to_string(r.end_reason) << " at " << r.exploration_rate << " %";
-  EXPECT_GE(r.recoveries, 2);
-  EXPECT_EQ(r.collisions, 0);
-}
-
 TEST(FailureModes, StuckRobotRecoversThenBlacklistsThenEnds) {
   const OccupancyGrid world = two_rooms();
   ExplorationConfig config = fast_config();
-  config.loop.escape = false;  // else the escape carries it (above)
   ExplorationTrial trial(world, config, {1.0, 2.0, 0.0}, 1, std::make_unique<StuckController>());
   const TrialResult& r = trial.run();
   EXPECT_GE(r.recoveries, 1) << "the progress monitor triggers recoveries";

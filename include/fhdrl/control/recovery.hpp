@@ -194,8 +194,11 @@ class Escape final : public RecoveryBehavior {
 /// reads outcomes() (e.g. to blacklist the goal when nothing helped).
 class RecoverySequence {
  public:
-  /// Takes ownership of the behaviours, run in the given order. Throws ParameterError on a null one.
-  explicit RecoverySequence(std::vector<std::unique_ptr<RecoveryBehavior>> behaviours);
+  /// Takes ownership of the behaviours, run in the given order, and of an optional last resort:
+  /// one more behaviour, run after them only when none of them moved the robot (it stands within
+  /// 1 cm and 0.05 rad of where the sequence started). Throws ParameterError on a null behaviour.
+  explicit RecoverySequence(std::vector<std::unique_ptr<RecoveryBehavior>> behaviours,
+                            std::unique_ptr<RecoveryBehavior> last_resort = nullptr);
 
   /// Restarts from the first behaviour.
   void reset();
@@ -204,22 +207,29 @@ class RecoverySequence {
   /// One control step (robot-frame command, m/s and rad/s); status Running or Done.
   RecoveryOutput update(const ControlInput& in);
 
-  /// Index of the behaviour now running (== size() once Done).
+  /// Index of the behaviour now running (== size() while the last resort runs and once Done).
   std::size_t current() const { return current_; }
-  /// Number of behaviours.
+  /// Number of behaviours, the last resort not counted.
   std::size_t size() const { return behaviours_.size(); }
-  /// Name of the running behaviour, or "" once Done.
+  /// Name of the running behaviour (the last resort's while it runs), or "" once Done.
   std::string current_name() const;
-  /// How each finished behaviour ended, in order.
+  /// How each finished behaviour ended, in order; the last resort's last when it ran.
   const std::vector<RecoveryOutput::Status>& outcomes() const { return outcomes_; }
 
  private:
+  enum class LastResort { Pending, Running, Ended, Skipped };
+
   std::vector<std::unique_ptr<RecoveryBehavior>> behaviours_;
+  std::unique_ptr<RecoveryBehavior> last_resort_;
   std::vector<RecoveryOutput::Status> outcomes_;
   std::size_t current_ = 0;
+  bool started_ = false;
+  Pose2 start_pose_;
+  LastResort last_resort_state_ = LastResort::Pending;
 };
 
-/// The usual order: wait, then back up, then spin, then escape (left out when `escape` is empty).
+/// The usual order: wait, then back up, then spin; escape as the last resort, when none of them
+/// moved the robot (left out when `escape` is empty).
 RecoverySequence make_default_recovery(const WaitConfig& wait = {}, const BackUpConfig& back_up = {},
                                        const SpinConfig& spin = {},
                                        const std::optional<EscapeConfig>& escape = EscapeConfig{});
