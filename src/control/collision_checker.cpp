@@ -106,14 +106,12 @@ bool CollisionChecker::in_collision(const Costmap& costmap, const Pose2& pose) c
 
 bool CollisionChecker::rotation_collides(const Costmap& costmap, const Pose2& start, double angle) const {
   if (config_.footprint_length <= 0.0 || config_.footprint_width <= 0.0 || angle == 0.0) return false;
-  const double start_clearance = footprint_clearance(costmap, start);
-  const bool start_touches = start_clearance < config_.contact_margin;
+  const double floor = clearance_floor(footprint_clearance(costmap, start));
   const int steps = turn_steps(angle);
   Pose2 pose = start;
   for (int k = 1; k <= steps; ++k) {
     pose.yaw = start.yaw + angle * k / steps;
-    const double c = footprint_clearance(costmap, pose);
-    if (start_touches ? c < start_clearance - 1e-9 : c < config_.contact_margin) return true;
+    if (footprint_clearance(costmap, pose) < floor) return true;
   }
   return false;
 }
@@ -134,8 +132,7 @@ bool CollisionChecker::trajectory_collides(const Costmap& costmap, const Pose2& 
   const Vec2 p0 = start.position();
   const bool start_collides = in_collision(costmap, p0);
   const double start_clearance = start_collides ? clearance(costmap, p0) : 0.0;
-  const double start_footprint = footprint_clearance(costmap, start);
-  const bool start_touches = start_footprint < config_.contact_margin;
+  const double footprint_floor = clearance_floor(footprint_clearance(costmap, start));
   Pose2 pose = start;
   for (int k = 0; k < steps; ++k) {
     // Midpoint heading integrates an arc exactly enough at these step sizes.
@@ -144,8 +141,7 @@ bool CollisionChecker::trajectory_collides(const Costmap& costmap, const Pose2& 
     pose.y += command.v * h * std::sin(mid_yaw);
     pose.yaw += command.omega * h;
     const Vec2 p = pose.position();
-    const double footprint = footprint_clearance(costmap, pose);
-    if (start_touches ? footprint < start_footprint - 1e-9 : footprint < config_.contact_margin) return true;
+    if (footprint_clearance(costmap, pose) < footprint_floor) return true;
     if (!start_collides) {
       if (in_collision(costmap, p)) return true;
       continue;
@@ -172,8 +168,7 @@ bool CollisionChecker::stopping_collides(const Costmap& costmap, const Pose2& st
   const double lever = std::hypot(0.5 * config_.footprint_length, 0.5 * config_.footprint_width) + cap +
                        costmap.geometry.resolution;
   const double start_separation = footprint_separation(costmap, start, cap);
-  const bool start_touches = start_separation < margin;
-  const double floor = start_touches ? start_separation - 1e-9 : margin;
+  const double floor = clearance_floor(start_separation);
   const double dv = accel_v * step_s, dw = accel_omega * step_s;
   // The command's steps, then as many as braking can take (each step takes dv and dw off).
   const int command_steps = std::max(0, static_cast<int>(std::lround(period_s / step_s)));

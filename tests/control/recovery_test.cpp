@@ -351,7 +351,9 @@ TEST(RecoverySequence, RunsTheLastResortOnlyWhenNothingMovedTheRobot) {
     const bool ran = std::find(log.begin(), log.end(), "last") != log.end();
     EXPECT_EQ(ran, !moves) << moves;
     EXPECT_EQ(seq.outcomes().size(), moves ? 1u : 2u);
-    if (!moves) EXPECT_EQ(names, (std::vector<std::string>{"last", ""}));
+    if (!moves) {
+      EXPECT_EQ(names, (std::vector<std::string>{"last", ""}));
+    }
   }
 }
 

@@ -77,6 +77,11 @@ class CollisionChecker {
 
   /// The separation footprint_clearance measures, capped at `cap` instead of contact_margin.
   double footprint_separation(const Costmap& costmap, const Pose2& pose, double cap) const;
+  /// The least footprint clearance a motion from a start of clearance `start` may come down to:
+  /// contact_margin, or for a start already within it, its own (it may only move away).
+  double clearance_floor(double start) const {
+    return start < config_.contact_margin ? start - 1e-9 : config_.contact_margin;
+  }
 };
 
 /// Whether a lidar return lies in the corridor swept by the footprint disc when moving straight
