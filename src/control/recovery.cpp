@@ -327,12 +327,16 @@ void Escape::begin_move(const Pose2& pose) {
 
 RecoveryOutput Escape::update(const ControlInput& in) {
   RecoveryOutput out;
+  if (in.costmap == nullptr) {
+    out.status = RecoveryOutput::Status::Failed;  // nothing to plan on or check against
+    return out;
+  }
   if (!started_) {
     started_ = true;
     start_time_ = in.time;
     searches_ = 0;
-    if (in.costmap == nullptr || !search(*in.costmap, in.pose)) {
-      out.status = RecoveryOutput::Status::Failed;  // nothing to plan on, or no way out
+    if (!search(*in.costmap, in.pose)) {
+      out.status = RecoveryOutput::Status::Failed;  // no way out within reach
       return out;
     }
     begin_move(in.pose);

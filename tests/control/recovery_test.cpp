@@ -273,6 +273,13 @@ TEST(Escape, DoneAtOnceWithoutAPathInTheOpenAndFailsWhenBoxedIn) {
   }
 }
 
+TEST(Escape, FailsWithoutACostmap) {
+  Escape escape;
+  ControlInput in;  // no costmap: nothing to plan on
+  EXPECT_EQ(escape.update(in).status, RecoveryOutput::Status::Failed);
+  EXPECT_EQ(escape.update(in).status, RecoveryOutput::Status::Failed);
+}
+
 TEST(Escape, RejectsBadConfig) {
   EscapeConfig c;
   c.turn = 0.0;
