@@ -226,7 +226,7 @@ loop:
   completion_min_rate: 95.0    # % of the explorable area known free for "completed" (ground-truth check)
   return_to_start: false       # drive back to the start pose after exploring (--return-home)
   stopping_guard: true         # brake where a command's stop (accel-limited coast) would touch a lethal cell
-  escape: true                 # end each recovery with short moves, planned on the costmap, further along the path
+  escape: true                 # when back-up and spin leave the robot where it was: short moves, planned on the costmap, further along the path
   moving_obstacle_delay_s: 10.0  # s before a goal blocked by something moving is a candidate again (delayed, not struck)
   moving_obstacle_patience_s: 300.0  # s a run of delays of one goal may last; later give-ups are struck
   moving_obstacle_wait_s: 30.0 # s the run waits before ending while only marks of something moving block a frontier

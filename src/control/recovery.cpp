@@ -20,6 +20,15 @@ std::optional<RecoveryOutput::Status> end_status(double remaining, double tolera
   return std::nullopt;
 }
 
+// A velocity of sign `sign` on a constant-deceleration profile that stops at the end of
+// `remaining`, at most max_speed, at least min_speed, and one control period's ramp from `now`.
+double braking_command(double remaining, double sign, double max_speed, double min_speed, double accel, double now,
+                       double dt) {
+  const double speed = std::clamp(std::sqrt(2.0 * accel * remaining), std::min(min_speed, max_speed), max_speed);
+  const double dv = accel * std::max(dt, 0.0);
+  return std::clamp(sign * speed, now - dv, now + dv);
+}
+
 }  // namespace
 
 RecoveryBehavior::~RecoveryBehavior() = default;
@@ -69,10 +78,8 @@ RecoveryOutput Spin::update(const ControlInput& in) {
     return out;
   }
   // Brake on a constant-deceleration profile so the turn stops at the target rather than past it.
-  const double speed = std::clamp(std::sqrt(2.0 * config_.angular_accel * remaining), config_.min_angular_vel,
-                                  config_.max_angular_vel);
-  const double dw = config_.angular_accel * std::max(in.dt, 0.0);
-  out.command.omega = std::clamp(sign * speed, in.velocity.omega - dw, in.velocity.omega + dw);
+  out.command.omega = braking_command(remaining, sign, config_.max_angular_vel, config_.min_angular_vel,
+                                      config_.angular_accel, in.velocity.omega, in.dt);
   return out;
 }
 
@@ -171,14 +178,6 @@ Pose2 after(const Pose2& p, const EscapeMove& m) {
   return q;
 }
 
-// A velocity towards `target` on a constant-deceleration profile that stops at the end of
-// `remaining`, at most max_speed, at least min_speed, and one control period's ramp from `now`.
-double braking_command(double remaining, double sign, double max_speed, double min_speed, double accel, double now,
-                       double dt) {
-  const double speed = std::clamp(std::sqrt(2.0 * accel * remaining), std::min(min_speed, max_speed), max_speed);
-  const double dv = accel * std::max(dt, 0.0);
-  return std::clamp(sign * speed, now - dv, now + dv);
-}
 
 // What an escape aims for. With a path: a pose `progress` metres further along it than the start
 // (or near its end) that faces the point `lookahead` metres beyond, which is what a path follower

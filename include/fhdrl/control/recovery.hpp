@@ -169,8 +169,6 @@ class Escape final : public RecoveryBehavior {
   RecoveryOutput update(const ControlInput& in) override;
   /// The moves of the last search, consecutive steps of one kind merged, in order.
   const std::vector<EscapeMove>& moves() const { return moves_; }
-  /// Searches run since the last reset().
-  int searches() const { return searches_; }
 
  private:
   bool search(const Costmap& costmap, const Pose2& start);

@@ -59,8 +59,8 @@ struct LoopConfig {
   /// robot's acceleration limits) would bring the box within the contact margin of a lethal cell
   /// (CollisionChecker::stopping_collides), whatever the controller or recovery behind it.
   bool stopping_guard = true;
-  /// End each recovery (wait, back up, spin) with an escape: the fewest short moves, found on the
-  /// costmap, that get the robot further along its path when it is wedged (Escape).
+  /// When a recovery's wait, back-up and spin leave the robot where it was (wedged), end it with an
+  /// escape: the fewest short moves, found on the costmap, that get it further along its path (Escape).
   bool escape = true;
   /// Moving obstacles: a goal given up while something moving blocks it is delayed, not struck.
   /// Blocked means: no path, but one once the marks of what moves (MovedObstacleEraser) are
