@@ -64,6 +64,7 @@ fhdrl::TrajectoryFigure figure_of(const fhdrl::ExplorationTrial& trial, bool liv
     if (r.fate != fhdrl::FrontierFate::BelowMinimumSize && r.fate != fhdrl::FrontierFate::WallInterior)
       f.frontiers_left.push_back(r.centroid);
   f.robot = trial.pose();
+  if (trial.finished()) f.explorable = &trial.explorable_mask();
   if (live) {
     f.plan = &trial.plan();
     f.frontiers = &trial.frontiers();
@@ -94,7 +95,8 @@ const char* kDescription =
     "A run is completed when no frontier it could reach is left on its own map and the ground truth\n"
     "agrees (loop.completion_min_rate of the explorable area known free); summary.json's why_it_ended\n"
     "lists every frontier left with its fate, the goals given up and where the robot stalled, and\n"
-    "trajectory.png marks them (squares: frontiers left, triangles: stalls, crosses: given up).\n\n"
+    "trajectory.png marks them (squares: frontiers left, triangles: stalls, crosses: given up; red: the\n"
+    "explorable area never seen, which why_it_ended.unseen_explorable lists by patch).\n\n"
     "Controllers: classical (A* + Regulated Pure Pursuit) or td3 (the trained policy; its goal mode\n"
     "carrot|frontier, safety filter and shield are in the td3_controller section of --config, see\n"
     "configs/default.yaml). A flag overrides the --config file only when it is given.";

@@ -1,6 +1,8 @@
 #include <fhdrl/core/error.hpp>
+#include <fhdrl/core/grid_line.hpp>
 #include <fhdrl/exploration/explorable_area.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -37,9 +39,19 @@ ExplorableArea::ExplorableArea(const OccupancyGrid& ground_truth, const Pose2& s
   }
 
   // The body reaches a disc around every centre cell; stamping the disc on the boundary of the
-  // reached set is enough, since the interior is reached already.
+  // reached set is enough, since the interior is reached already. A disc cell counts only when the
+  // straight line from the centre cell to it crosses free cells alone (a supercover, so a diagonal
+  // wall stops it too): the disc is wider than the body, and without the line it would reach
+  // through a wall thinner than the extra cell into free space on the far side that no pose of the
+  // robot can see.
   const int r = static_cast<int>(std::ceil(inflation.inscribed_radius / g.resolution)) + 1;
   const double r2 = static_cast<double>(r) * r;
+  const auto free_at = [&](Cell c) {
+    return g.contains(c) && OccupancyGrid::classify(ground_truth.data[g.index(c)]) == CellState::Free;
+  };
+  const auto in_sight = [&](Cell from, Cell to) {
+    return walk_supercover(from.x + 0.5, from.y + 0.5, to.x + 0.5, to.y + 0.5, free_at);
+  };
   for (std::size_t i : queue) {
     mask_[i] = 1;
     const Cell c = g.cell(i);
@@ -53,7 +65,9 @@ ExplorableArea::ExplorableArea(const OccupancyGrid& ground_truth, const Pose2& s
     for (int dy = -r; dy <= r; ++dy)
       for (int dx = -r; dx <= r; ++dx) {
         const Cell n{c.x + dx, c.y + dy};
-        if (dx * dx + dy * dy <= r2 && g.contains(n)) mask_[g.index(n)] = 1;
+        if (dx * dx + dy * dy > r2 || !g.contains(n)) continue;
+        std::uint8_t& m = mask_[g.index(n)];
+        if (!m && in_sight(c, n)) m = 1;
       }
   }
   for (std::size_t i = 0; i < mask_.size(); ++i) {
@@ -72,6 +86,45 @@ double ExplorableArea::exploration_rate(const OccupancyGrid& explored) const {
   for (std::size_t i = 0; i < n; ++i)
     known += mask_[i] & static_cast<std::uint8_t>(data[i] >= 0 && data[i] < OccupancyGrid::kOccupiedThreshold);
   return 100.0 * static_cast<double>(known) / static_cast<double>(count_);
+}
+
+std::vector<UnseenPatch> ExplorableArea::unseen_patches(const OccupancyGrid& explored) const {
+  const GridGeometry& g = geometry_;
+  const auto unseen = [&](std::size_t i) {
+    const std::int8_t v = explored.data[i];
+    return mask_[i] && !(v >= 0 && v < OccupancyGrid::kOccupiedThreshold);
+  };
+  std::vector<std::uint8_t> visited(mask_.size(), 0);
+  std::vector<std::size_t> queue;
+  std::vector<UnseenPatch> patches;
+  for (std::size_t seed = 0; seed < mask_.size(); ++seed) {
+    if (visited[seed] || !unseen(seed)) continue;
+    queue.assign(1, seed);
+    visited[seed] = 1;
+    long long sum_x = 0, sum_y = 0;
+    for (std::size_t head = 0; head < queue.size(); ++head) {
+      const Cell c = g.cell(queue[head]);
+      sum_x += c.x;
+      sum_y += c.y;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const Cell n{c.x + dx, c.y + dy};
+          if (!g.contains(n)) continue;
+          const std::size_t j = g.index(n);
+          if (visited[j] || !unseen(j)) continue;
+          visited[j] = 1;
+          queue.push_back(j);
+        }
+    }
+    const double count = static_cast<double>(queue.size());
+    UnseenPatch p;
+    p.cells = static_cast<int>(queue.size());
+    p.area_m2 = count * g.resolution * g.resolution;
+    p.centroid = g.center({0, 0}) + g.resolution * Vec2(static_cast<double>(sum_x) / count, static_cast<double>(sum_y) / count);
+    patches.push_back(p);
+  }
+  std::stable_sort(patches.begin(), patches.end(), [](const UnseenPatch& a, const UnseenPatch& b) { return a.cells > b.cells; });
+  return patches;
 }
 
 void ExplorableArea::track(const OccupancyGrid& explored, const CellRect& changed) {

@@ -283,6 +283,7 @@ struct ExplorationTrial::Impl {
     const bool no_reachable_left = reason == EndReason::NoFrontiers || reason == EndReason::UnreachableFrontiers;
     result.completed = no_reachable_left && result.exploration_rate >= config.loop.completion_min_rate;
     record_remaining_frontiers();
+    result.unseen_patches = area.unseen_patches(mapper->grid());
     result.end_explanation = explain_end();
     if (config.loop.return_to_start && reason != EndReason::TimeLimit) {
       start_return();
@@ -403,6 +404,13 @@ struct ExplorationTrial::Impl {
       case EndReason::Running: break;
     }
     os << ". The ground truth: " << result.exploration_rate << " % of the explorable area is known free";
+    if (!result.unseen_patches.empty()) {
+      double unseen_m2 = 0.0;
+      for (const UnseenPatch& p : result.unseen_patches) unseen_m2 += p.area_m2;
+      const UnseenPatch& largest = result.unseen_patches.front();
+      os << " (" << unseen_m2 << " m2 unseen, in " << result.unseen_patches.size() << " patch(es); the largest, "
+         << largest.area_m2 << " m2, around (" << largest.centroid.x() << ", " << largest.centroid.y() << "))";
+    }
     if (result.end_reason == EndReason::NoFrontiers || result.end_reason == EndReason::UnreachableFrontiers)
       os << (result.completed ? ", at least " : ", below ") << config.loop.completion_min_rate
          << " %, so the run " << (result.completed ? "is" : "is not") << " completed";
@@ -827,6 +835,7 @@ double ExplorationTrial::exploration_rate() const { return impl_->area.tracked_r
 const OccupancyGrid& ExplorationTrial::ground_truth() const { return impl_->truth; }
 const OccupancyGrid& ExplorationTrial::explored() const { return impl_->mapper->grid(); }
 const Costmap& ExplorationTrial::costmap() const { return impl_->costmap; }
+const std::vector<std::uint8_t>& ExplorationTrial::explorable_mask() const { return impl_->area.mask(); }
 const std::vector<Frontier>& ExplorationTrial::frontiers() const { return impl_->frontiers; }
 std::optional<Vec2> ExplorationTrial::goal() const {
   return impl_->goal ? std::optional<Vec2>(impl_->goal->point) : std::nullopt;

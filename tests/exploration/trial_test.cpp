@@ -45,6 +45,45 @@ TEST(ExplorableArea, CountsOnlyWhatTheFootprintReaches) {
   EXPECT_NEAR(area.area_m2(), 2.75 * 2.7, 0.35);
 }
 
+TEST(ExplorableArea, DoesNotReachThroughAThinWall) {
+  // A wall one cell thick (column 60) seals off the right half. The body's reach is one cell wider
+  // than the disc the centre keeps clear, so a centre five cells from the wall has the sealed
+  // column 61 within reach of its disc, but not in sight: it must not count.
+  const OccupancyGrid world = make_world(6.0, 3.0, {{3.0, 0.0, 3.04, 3.0}});
+  const ExplorableArea area(world, {1.0, 1.5, 0.0}, InflationConfig{});
+  const GridGeometry& g = world.geometry;
+  ASSERT_TRUE(world.is_occupied({60, 30}));
+  EXPECT_FALSE(world.is_occupied({61, 30}));
+  for (int y = 0; y < g.height; ++y) EXPECT_FALSE(area.mask()[g.index({61, y})]) << "row " << y;
+  // Every free cell of the left room counts: columns 3..59 (0.15 m wall, then the thin wall at
+  // 3.0 m) and rows 3..56, the strips along the walls included.
+  EXPECT_EQ(area.cell_count(), 57u * 54u);
+}
+
+TEST(ExplorableArea, UnseenPatchesAreWhatTheRateMisses) {
+  const OccupancyGrid world = make_world(6.0, 3.0, {{3.0, 0.0, 3.04, 3.0}});
+  const ExplorableArea area(world, {1.0, 1.5, 0.0}, InflationConfig{});
+  // A map that knows the whole world but a 3 x 4 block (columns 10-12, rows 20-23) and a 2 x 2 block
+  // (columns 40-41, rows 5-6) of the left room, and everything behind the thin wall, which does not count.
+  OccupancyGrid explored = world;
+  for (int y = 0; y < world.geometry.height; ++y)
+    for (int x = 61; x < world.geometry.width; ++x) explored.at({x, y}) = OccupancyGrid::kUnknown;
+  for (int y = 20; y <= 23; ++y)
+    for (int x = 10; x <= 12; ++x) explored.at({x, y}) = OccupancyGrid::kUnknown;
+  for (int y = 5; y <= 6; ++y)
+    for (int x = 40; x <= 41; ++x) explored.at({x, y}) = OccupancyGrid::kUnknown;
+  const std::vector<UnseenPatch> patches = area.unseen_patches(explored);
+  ASSERT_EQ(patches.size(), 2u);
+  EXPECT_EQ(patches[0].cells, 12);
+  EXPECT_NEAR(patches[0].area_m2, 12 * 0.05 * 0.05, 1e-12);
+  EXPECT_NEAR(patches[0].centroid.x(), 11.5 * 0.05, 1e-9);  // centre of column 11
+  EXPECT_NEAR(patches[0].centroid.y(), 22.0 * 0.05, 1e-9);  // between the centres of rows 21 and 22
+  EXPECT_EQ(patches[1].cells, 4);
+  EXPECT_NEAR(patches[1].centroid.x(), 41.0 * 0.05, 1e-9);
+  EXPECT_NEAR(patches[1].centroid.y(), 6.0 * 0.05, 1e-9);
+  EXPECT_NEAR(area.exploration_rate(explored), 100.0 * (57.0 * 54.0 - 16.0) / (57.0 * 54.0), 1e-9);
+}
+
 TEST(ExplorableArea, RejectsStartInWall) {
   const OccupancyGrid world = two_rooms();
   EXPECT_THROW(ExplorableArea(world, {3.0, 0.5, 0.0}, InflationConfig{}), ParameterError);
@@ -343,6 +382,11 @@ TEST(FailureModes, StuckRobotRecoversThenBlacklistsThenEnds) {
   EXPECT_EQ(j["end_reason"], "goals_exhausted");
   const nlohmann::json& why = j["why_it_ended"];
   EXPECT_EQ(why["remaining_frontiers"].size(), r.remaining_frontiers.size());
+  // The run is not completed: what it did not see is listed, and adds up to what the rate misses.
+  ASSERT_FALSE(r.unseen_patches.empty());
+  EXPECT_EQ(why["unseen_explorable"]["patches"].get<std::size_t>(), r.unseen_patches.size());
+  EXPECT_NEAR(why["unseen_explorable"]["area_m2"].get<double>(),
+              (100.0 - r.exploration_rate) / 100.0 * r.explorable_area_m2, 1e-6);
   EXPECT_EQ(why["remaining_frontiers_by_fate"]["given_up_stalled"], stalled);
   EXPECT_EQ(why["given_up"].size(), r.give_ups.size());
   EXPECT_EQ(why["given_up"][0]["reason"], "given_up_stalled");

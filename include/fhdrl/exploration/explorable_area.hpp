@@ -9,11 +9,20 @@
 
 namespace fhdrl {
 
+/// An 8-connected patch of explorable cells that a map does not know as free (map frame).
+struct UnseenPatch {
+  Vec2 centroid{0.0, 0.0};  ///< mean of the cell centres, metres
+  int cells = 0;
+  double area_m2 = 0.0;
+};
+
 /// Free ground-truth cells that count towards the exploration rate. A cell counts when it is
 /// free and lies within the robot's body reach of a cell its centre can reach from the start:
 /// centre cells are the costmap cells below inscribed cost (the same rule the planner obeys), 8-connected
 /// from the start; the reach is inscribed_radius plus one cell, so the strips along walls count but rooms
-/// behind gaps narrower than the robot do not.
+/// behind gaps narrower than the robot do not. A cell within that reach counts only in sight of the
+/// centre (the straight line to it crosses free cells alone), so the reach never passes through a
+/// wall thinner than the extra cell.
 class ExplorableArea {
  public:
   /// Computes the area from the ground truth (cells, map frame) and the start pose (map frame, metres).
@@ -28,6 +37,9 @@ class ExplorableArea {
   double area_m2() const;
   /// Percentage (0..100) of the counted cells that `explored` (same geometry) knows as free.
   double exploration_rate(const OccupancyGrid& explored) const;
+  /// Where the rest is: the counted cells that `explored` (same geometry) does not know as free,
+  /// as 8-connected patches, largest first (ties: lower first cell in row-major order first).
+  std::vector<UnseenPatch> unseen_patches(const OccupancyGrid& explored) const;
 
   /// Incremental exploration_rate: updates the count of counted cells known as free from the cells
   /// of `explored` (same geometry) inside `changed` (cells), which must hold every cell changed

@@ -4,6 +4,7 @@
 #include <fhdrl/control/controller.hpp>
 #include <fhdrl/core/costmap.hpp>
 #include <fhdrl/core/occupancy_grid.hpp>
+#include <fhdrl/exploration/explorable_area.hpp>
 #include <fhdrl/exploration/exploration_config.hpp>
 #include <fhdrl/frontier/frontier.hpp>
 #include <fhdrl/scoring/frontier_selector.hpp>
@@ -150,6 +151,9 @@ struct TrialResult {
   std::vector<RemainingFrontier> remaining_frontiers;  ///< every frontier on the robot's final map
   std::vector<GiveUpEvent> give_ups;                   ///< in order
   std::vector<RecoveryEvent> recovery_events;          ///< in order
+  /// Where the explorable area not known free lay when exploration ended: its 8-connected patches,
+  /// largest first (ExplorableArea::unseen_patches).
+  std::vector<UnseenPatch> unseen_patches;
   ReturnResult return_home;
   long long moving_marks_taken_back = 0;  ///< map cells set back after a moving obstacle left (MovedObstacleEraser)
   double moving_obstacle_wait_s = 0.0;    ///< seconds the loop waited to end while marks of moving obstacles were on the map
@@ -188,6 +192,8 @@ class ExplorationTrial {
   const OccupancyGrid& ground_truth() const;
   const OccupancyGrid& explored() const;      ///< the robot's own map
   const Costmap& costmap() const;             ///< inflated from the robot's own map
+  /// What the exploration rate counts (cells, row-major over the ground truth: 1 where explorable).
+  const std::vector<std::uint8_t>& explorable_mask() const;
   const std::vector<Frontier>& frontiers() const;  ///< of the last detection
   std::optional<Vec2> goal() const;           ///< current goal point, map frame
   const Path& plan() const;                   ///< current global plan, map frame

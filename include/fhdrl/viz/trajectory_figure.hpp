@@ -6,6 +6,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,6 +17,10 @@ namespace fhdrl {
 struct TrajectoryFigure {
   const OccupancyGrid* ground_truth = nullptr;  ///< drawn faint: the world as it is
   const OccupancyGrid* explored = nullptr;      ///< drawn over it: the robot's map
+  /// The explorable area (row-major over the ground truth's cells, 1 where a cell counts, e.g.
+  /// ExplorationTrial::explorable_mask()): its cells the explored map does not know as free are
+  /// tinted red, so the share the exploration rate misses shows where it is.
+  const std::vector<std::uint8_t>* explorable = nullptr;
   const Path* trajectory = nullptr;             ///< travelled path, map frame
   const std::vector<Vec2>* goals = nullptr;     ///< goals issued, map frame
   const std::vector<Vec2>* blacklisted = nullptr;
