@@ -201,8 +201,9 @@ ReferenceTour reference_tour(const OccupancyGrid& ground_truth, const Exploratio
                              const ReferenceTourConfig& reference) {
   reference.validate();
   const GridGeometry& g = ground_truth.geometry;
-  const ExplorableArea area(ground_truth, start, config.inflation);  // throws for a start in a wall
-  const Costmap costmap = inflate(ground_truth, config.inflation);
+  // throws for a start in a wall
+  const ExplorableArea area(ground_truth, start, config.inflation, config.sim.treat_unknown_as_solid);
+  const Costmap costmap = inflate(solid_ground_truth(ground_truth, config.sim.treat_unknown_as_solid), config.inflation);
   PathDistanceField field;
   const std::optional<Cell> start_cell = field.compute(costmap, start.position());
   if (!start_cell) throw ParameterError("start", "no traversable cell near the start");

@@ -8,10 +8,19 @@
 
 namespace fhdrl {
 
-ExplorableArea::ExplorableArea(const OccupancyGrid& ground_truth, const Pose2& start, const InflationConfig& inflation)
+OccupancyGrid solid_ground_truth(const OccupancyGrid& ground_truth, bool unknown_is_solid) {
+  OccupancyGrid solid = ground_truth;
+  if (unknown_is_solid)
+    for (std::int8_t& v : solid.data)
+      if (OccupancyGrid::classify(v) == CellState::Unknown) v = OccupancyGrid::kOccupied;
+  return solid;
+}
+
+ExplorableArea::ExplorableArea(const OccupancyGrid& ground_truth, const Pose2& start, const InflationConfig& inflation,
+                               bool unknown_is_solid)
     : geometry_(ground_truth.geometry), mask_(ground_truth.geometry.size(), 0) {
   const GridGeometry& g = geometry_;
-  const Costmap costmap = inflate(ground_truth, inflation);
+  const Costmap costmap = inflate(solid_ground_truth(ground_truth, unknown_is_solid), inflation);
   const Cell start_cell = g.cell_of(start.position());
   if (!g.contains(start_cell) || !Costmap::traversable(costmap.at(start_cell))) {
     std::ostringstream os;

@@ -124,7 +124,7 @@ struct ExplorationTrial::Impl {
         controller(ctrl ? std::move(ctrl) : std::make_unique<RegulatedPurePursuit>(config.controller)),
         recovery(make_default_recovery({}, {}, {}, config.loop.escape ? std::optional<EscapeConfig>(EscapeConfig{})
                                                                       : std::nullopt)),
-        area(truth, start, config.inflation),
+        area(truth, start, config.inflation, config.sim.treat_unknown_as_solid),
         eraser(truth.geometry, config.mapping, config.moved_obstacles),
         shield(config.shield, CommandLimits{config.controller.max_linear_vel, config.controller.max_linear_vel,
                                             config.controller.max_angular_vel}),

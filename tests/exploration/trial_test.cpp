@@ -60,6 +60,26 @@ TEST(ExplorableArea, DoesNotReachThroughAThinWall) {
   EXPECT_EQ(area.cell_count(), 57u * 54u);
 }
 
+TEST(ExplorableArea, AFreeRayStreakIntoUnknownSpaceIsNotReachable) {
+  // A scanned map: the right half (columns 60 on) was never mapped, but one free cell wide ray
+  // streak (row 30) runs from the room 2.5 m into it. The simulator's walls are the occupied and the
+  // unknown cells, so the robot can enter neither the unknown half nor the streak.
+  OccupancyGrid world = make_world(6.0, 3.0, {});
+  const GridGeometry& g = world.geometry;
+  for (int y = 3; y < 57; ++y)
+    for (int x = 60; x < 117; ++x) world.at({x, y}) = OccupancyGrid::kUnknown;
+  for (int x = 60; x < 110; ++x) world.at({x, 30}) = OccupancyGrid::kFree;
+  const ExplorableArea area(world, {1.0, 1.5, 0.0}, InflationConfig{});
+  // The room's centres keep 0.21 m from the unknown cells, so they stop at column 55; the body's
+  // reach, six cells, sees two cells into the streak and no further.
+  EXPECT_TRUE(area.mask()[g.index({61, 30})]);
+  for (int x = 62; x < 110; ++x) EXPECT_FALSE(area.mask()[g.index({x, 30})]) << "column " << x;
+  EXPECT_EQ(area.cell_count(), 57u * 54u + 2u);
+  // Where unknown cells are open (sim.treat_unknown_as_solid off), the centre follows the streak.
+  const ExplorableArea open(world, {1.0, 1.5, 0.0}, InflationConfig{}, false);
+  for (int x = 60; x < 110; ++x) EXPECT_TRUE(open.mask()[g.index({x, 30})]) << "column " << x;
+}
+
 TEST(ExplorableArea, UnseenPatchesAreWhatTheRateMisses) {
   const OccupancyGrid world = make_world(6.0, 3.0, {{3.0, 0.0, 3.04, 3.0}});
   const ExplorableArea area(world, {1.0, 1.5, 0.0}, InflationConfig{});

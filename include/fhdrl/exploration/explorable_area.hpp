@@ -9,6 +9,10 @@
 
 namespace fhdrl {
 
+/// The ground truth as the simulator's walls see it: `ground_truth` with its unknown cells occupied
+/// when unknown_is_solid, unchanged otherwise.
+OccupancyGrid solid_ground_truth(const OccupancyGrid& ground_truth, bool unknown_is_solid);
+
 /// An 8-connected patch of explorable cells that a map does not know as free (map frame).
 struct UnseenPatch {
   Vec2 centroid{0.0, 0.0};  ///< mean of the cell centres, metres
@@ -26,8 +30,12 @@ struct UnseenPatch {
 class ExplorableArea {
  public:
   /// Computes the area from the ground truth (cells, map frame) and the start pose (map frame, metres).
+  /// With unknown_is_solid (the simulator's sim.treat_unknown_as_solid, on by default) the ground
+  /// truth's unknown cells are walls, as the simulator builds them: a scanned map's free ray streaks
+  /// into unknown space are then one or two cells wide between walls, too narrow for the robot.
   /// Throws ParameterError when the start's cell is not traversable.
-  ExplorableArea(const OccupancyGrid& ground_truth, const Pose2& start, const InflationConfig& inflation);
+  ExplorableArea(const OccupancyGrid& ground_truth, const Pose2& start, const InflationConfig& inflation,
+                 bool unknown_is_solid = true);
 
   /// Row-major mask over the ground truth's cells: 1 where the cell counts.
   const std::vector<std::uint8_t>& mask() const { return mask_; }
