@@ -96,7 +96,7 @@ const char* kDescription =
     "agrees (loop.completion_min_rate of the explorable area known free); summary.json's why_it_ended\n"
     "lists every frontier left with its fate, the goals given up and where the robot stalled, and\n"
     "trajectory.png marks them (squares: frontiers left, triangles: stalls, crosses: given up; red: the\n"
-    "explorable area never seen, which why_it_ended.unseen_explorable lists by patch).\n\n"
+    "explorable area not known free, which why_it_ended.missed_explorable lists by patch).\n\n"
     "Controllers: classical (A* + Regulated Pure Pursuit) or td3 (the trained policy; its goal mode\n"
     "carrot|frontier, safety filter and shield are in the td3_controller section of --config, see\n"
     "configs/default.yaml). A flag overrides the --config file only when it is given.";

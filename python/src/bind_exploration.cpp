@@ -92,12 +92,13 @@ void bind_result(nb::module_& m) {
         return rows;
       }, "[(x, y, length_m, cells, fate)]: every frontier on the final map and why it was left (fate as in "
          "summary.json's why_it_ended).")
-      .def_prop_ro("unseen_patches", [](const TrialResult& r) {
-        std::vector<std::tuple<double, double, int, double>> rows;
-        for (const UnseenPatch& p : r.unseen_patches) rows.emplace_back(p.centroid.x(), p.centroid.y(), p.cells, p.area_m2);
+      .def_prop_ro("missed_patches", [](const TrialResult& r) {
+        std::vector<std::tuple<double, double, int, int, double>> rows;
+        for (const MissedPatch& p : r.missed_patches)
+          rows.emplace_back(p.centroid.x(), p.centroid.y(), p.cells, p.marked_occupied, p.area_m2);
         return rows;
-      }, "[(x, y, cells, area_m2)]: the explorable area not known free when exploration ended, by 8-connected "
-         "patch, largest first.")
+      }, "[(x, y, cells, marked_occupied, area_m2)]: the explorable area not known free when exploration ended "
+         "(unknown, or marked occupied where the world is free), by 8-connected patch, largest first.")
       .def_prop_ro("return_home", [](const TrialResult& r) {
         return std::make_tuple(r.return_home.attempted, r.return_home.reached, r.return_home.time_s,
                                r.return_home.distance_m);

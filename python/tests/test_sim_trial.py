@@ -68,11 +68,11 @@ def test_why_it_ended_and_the_return_home(scenario1):
     assert "completed" in r.end_explanation
     fates = {fate for (_x, _y, _length, _cells, fate) in r.remaining_frontiers}
     assert fates <= {"no_path", "blocked_by_moving_obstacle", "below_minimum_size", "wall_interior"}
-    # The unseen patches are what the rate misses, largest first.
-    unseen_m2 = sum(area for (_x, _y, _cells, area) in r.unseen_patches)
-    assert unseen_m2 == pytest.approx((100.0 - r.exploration_rate) / 100.0 * r.explorable_area_m2, abs=1e-6)
-    sizes = [cells for (_x, _y, cells, _area) in r.unseen_patches]
-    assert sizes == sorted(sizes, reverse=True)
+    # The missed patches are what the rate misses, largest first.
+    missed_m2 = sum(area for (_x, _y, _cells, _occupied, area) in r.missed_patches)
+    assert missed_m2 == pytest.approx((100.0 - r.exploration_rate) / 100.0 * r.explorable_area_m2, abs=1e-6)
+    sizes = [cells for (_x, _y, cells, occupied, _area) in r.missed_patches if 0 <= occupied <= cells]
+    assert len(sizes) == len(r.missed_patches) and sizes == sorted(sizes, reverse=True)
     attempted, reached, time_s, distance_m = r.return_home
     assert attempted and reached and time_s > 0.0 and distance_m > 0.0
     assert np.hypot(trial.pose.x - start.x, trial.pose.y - start.y) < 0.3

@@ -97,42 +97,45 @@ double ExplorableArea::exploration_rate(const OccupancyGrid& explored) const {
   return 100.0 * static_cast<double>(known) / static_cast<double>(count_);
 }
 
-std::vector<UnseenPatch> ExplorableArea::unseen_patches(const OccupancyGrid& explored) const {
+std::vector<MissedPatch> ExplorableArea::missed_patches(const OccupancyGrid& explored) const {
   const GridGeometry& g = geometry_;
-  const auto unseen = [&](std::size_t i) {
+  const auto missed = [&](std::size_t i) {
     const std::int8_t v = explored.data[i];
     return mask_[i] && !(v >= 0 && v < OccupancyGrid::kOccupiedThreshold);
   };
   std::vector<std::uint8_t> visited(mask_.size(), 0);
   std::vector<std::size_t> queue;
-  std::vector<UnseenPatch> patches;
+  std::vector<MissedPatch> patches;
   for (std::size_t seed = 0; seed < mask_.size(); ++seed) {
-    if (visited[seed] || !unseen(seed)) continue;
+    if (visited[seed] || !missed(seed)) continue;
     queue.assign(1, seed);
     visited[seed] = 1;
     long long sum_x = 0, sum_y = 0;
+    int occupied = 0;
     for (std::size_t head = 0; head < queue.size(); ++head) {
       const Cell c = g.cell(queue[head]);
       sum_x += c.x;
       sum_y += c.y;
+      occupied += explored.data[queue[head]] >= OccupancyGrid::kOccupiedThreshold ? 1 : 0;
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
           const Cell n{c.x + dx, c.y + dy};
           if (!g.contains(n)) continue;
           const std::size_t j = g.index(n);
-          if (visited[j] || !unseen(j)) continue;
+          if (visited[j] || !missed(j)) continue;
           visited[j] = 1;
           queue.push_back(j);
         }
     }
     const double count = static_cast<double>(queue.size());
-    UnseenPatch p;
+    MissedPatch p;
     p.cells = static_cast<int>(queue.size());
+    p.marked_occupied = occupied;
     p.area_m2 = count * g.resolution * g.resolution;
     p.centroid = g.center({0, 0}) + g.resolution * Vec2(static_cast<double>(sum_x) / count, static_cast<double>(sum_y) / count);
     patches.push_back(p);
   }
-  std::stable_sort(patches.begin(), patches.end(), [](const UnseenPatch& a, const UnseenPatch& b) { return a.cells > b.cells; });
+  std::stable_sort(patches.begin(), patches.end(), [](const MissedPatch& a, const MissedPatch& b) { return a.cells > b.cells; });
   return patches;
 }
 

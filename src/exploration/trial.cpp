@@ -283,7 +283,7 @@ struct ExplorationTrial::Impl {
     const bool no_reachable_left = reason == EndReason::NoFrontiers || reason == EndReason::UnreachableFrontiers;
     result.completed = no_reachable_left && result.exploration_rate >= config.loop.completion_min_rate;
     record_remaining_frontiers();
-    result.unseen_patches = area.unseen_patches(mapper->grid());
+    result.missed_patches = area.missed_patches(mapper->grid());
     result.end_explanation = explain_end();
     if (config.loop.return_to_start && reason != EndReason::TimeLimit) {
       start_return();
@@ -404,11 +404,16 @@ struct ExplorationTrial::Impl {
       case EndReason::Running: break;
     }
     os << ". The ground truth: " << result.exploration_rate << " % of the explorable area is known free";
-    if (!result.unseen_patches.empty()) {
-      double unseen_m2 = 0.0;
-      for (const UnseenPatch& p : result.unseen_patches) unseen_m2 += p.area_m2;
-      const UnseenPatch& largest = result.unseen_patches.front();
-      os << " (" << unseen_m2 << " m2 unseen, in " << result.unseen_patches.size() << " patch(es); the largest, "
+    if (!result.missed_patches.empty()) {
+      int cells = 0, occupied = 0;
+      for (const MissedPatch& p : result.missed_patches) {
+        cells += p.cells;
+        occupied += p.marked_occupied;
+      }
+      const double cell_m2 = truth.geometry.resolution * truth.geometry.resolution;
+      const MissedPatch& largest = result.missed_patches.front();
+      os << " (of the rest, " << (cells - occupied) * cell_m2 << " m2 unseen and " << occupied * cell_m2
+         << " m2 marked occupied, in " << result.missed_patches.size() << " patch(es); the largest, "
          << largest.area_m2 << " m2, around (" << largest.centroid.x() << ", " << largest.centroid.y() << "))";
     }
     if (result.end_reason == EndReason::NoFrontiers || result.end_reason == EndReason::UnreachableFrontiers)

@@ -11,7 +11,7 @@ namespace {
 
 nlohmann::ordered_json xy(const Vec2& p) { return {p.x(), p.y()}; }
 
-constexpr std::size_t kListedUnseenPatches = 20;  ///< summary.json lists the largest ones
+constexpr std::size_t kListedMissedPatches = 20;  ///< summary.json lists the largest ones
 
 nlohmann::ordered_json why_it_ended(const TrialResult& r) {
   nlohmann::ordered_json why;
@@ -45,15 +45,23 @@ nlohmann::ordered_json why_it_ended(const TrialResult& r) {
     recoveries.push_back(
         {{"t_s", e.t_s}, {"robot", xy(e.robot)}, {"trigger", e.start_blocked ? "start_blocked" : "no_progress"}});
   why["recoveries"] = recoveries;
-  // Where the explorable area not known free lies: the total and the largest patches.
-  double unseen_m2 = 0.0;
-  for (const UnseenPatch& p : r.unseen_patches) unseen_m2 += p.area_m2;
-  nlohmann::ordered_json largest = nlohmann::ordered_json::array();
-  for (std::size_t i = 0; i < r.unseen_patches.size() && i < kListedUnseenPatches; ++i) {
-    const UnseenPatch& p = r.unseen_patches[i];
-    largest.push_back({{"centroid", xy(p.centroid)}, {"area_m2", p.area_m2}, {"cells", p.cells}});
+  // Where the explorable area not known free lies: the totals and the largest patches.
+  double missed_m2 = 0.0, occupied_m2 = 0.0;
+  for (const MissedPatch& p : r.missed_patches) {
+    missed_m2 += p.area_m2;
+    occupied_m2 += p.area_m2 * p.marked_occupied / p.cells;
   }
-  why["unseen_explorable"] = {{"area_m2", unseen_m2}, {"patches", r.unseen_patches.size()}, {"largest", largest}};
+  nlohmann::ordered_json largest = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < r.missed_patches.size() && i < kListedMissedPatches; ++i) {
+    const MissedPatch& p = r.missed_patches[i];
+    largest.push_back(
+        {{"centroid", xy(p.centroid)}, {"area_m2", p.area_m2}, {"cells", p.cells}, {"marked_occupied", p.marked_occupied}});
+  }
+  why["missed_explorable"] = {{"area_m2", missed_m2},
+                              {"unknown_m2", missed_m2 - occupied_m2},
+                              {"marked_occupied_m2", occupied_m2},
+                              {"patches", r.missed_patches.size()},
+                              {"largest", largest}};
   why["moving_obstacles"] = {{"marks_taken_back", r.moving_marks_taken_back},
                              {"waited_s", r.moving_obstacle_wait_s},
                              {"shield_interventions", r.shield_interventions}};

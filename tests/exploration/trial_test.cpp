@@ -80,7 +80,7 @@ TEST(ExplorableArea, AFreeRayStreakIntoUnknownSpaceIsNotReachable) {
   for (int x = 60; x < 110; ++x) EXPECT_TRUE(open.mask()[g.index({x, 30})]) << "column " << x;
 }
 
-TEST(ExplorableArea, UnseenPatchesAreWhatTheRateMisses) {
+TEST(ExplorableArea, MissedPatchesAreWhatTheRateMisses) {
   const OccupancyGrid world = make_world(6.0, 3.0, {{3.0, 0.0, 3.04, 3.0}});
   const ExplorableArea area(world, {1.0, 1.5, 0.0}, InflationConfig{});
   // A map that knows the whole world but a 3 x 4 block (columns 10-12, rows 20-23) and a 2 x 2 block
@@ -92,13 +92,16 @@ TEST(ExplorableArea, UnseenPatchesAreWhatTheRateMisses) {
     for (int x = 10; x <= 12; ++x) explored.at({x, y}) = OccupancyGrid::kUnknown;
   for (int y = 5; y <= 6; ++y)
     for (int x = 40; x <= 41; ++x) explored.at({x, y}) = OccupancyGrid::kUnknown;
-  const std::vector<UnseenPatch> patches = area.unseen_patches(explored);
+  explored.at({40, 5}) = OccupancyGrid::kOccupied;  // a smeared wall: not free either, and counted apart
+  const std::vector<MissedPatch> patches = area.missed_patches(explored);
   ASSERT_EQ(patches.size(), 2u);
   EXPECT_EQ(patches[0].cells, 12);
   EXPECT_NEAR(patches[0].area_m2, 12 * 0.05 * 0.05, 1e-12);
   EXPECT_NEAR(patches[0].centroid.x(), 11.5 * 0.05, 1e-9);  // centre of column 11
   EXPECT_NEAR(patches[0].centroid.y(), 22.0 * 0.05, 1e-9);  // between the centres of rows 21 and 22
+  EXPECT_EQ(patches[0].marked_occupied, 0);
   EXPECT_EQ(patches[1].cells, 4);
+  EXPECT_EQ(patches[1].marked_occupied, 1);
   EXPECT_NEAR(patches[1].centroid.x(), 41.0 * 0.05, 1e-9);
   EXPECT_NEAR(patches[1].centroid.y(), 6.0 * 0.05, 1e-9);
   EXPECT_NEAR(area.exploration_rate(explored), 100.0 * (57.0 * 54.0 - 16.0) / (57.0 * 54.0), 1e-9);
@@ -403,10 +406,12 @@ TEST(FailureModes, StuckRobotRecoversThenBlacklistsThenEnds) {
   const nlohmann::json& why = j["why_it_ended"];
   EXPECT_EQ(why["remaining_frontiers"].size(), r.remaining_frontiers.size());
   // The run is not completed: what it did not see is listed, and adds up to what the rate misses.
-  ASSERT_FALSE(r.unseen_patches.empty());
-  EXPECT_EQ(why["unseen_explorable"]["patches"].get<std::size_t>(), r.unseen_patches.size());
-  EXPECT_NEAR(why["unseen_explorable"]["area_m2"].get<double>(),
+  ASSERT_FALSE(r.missed_patches.empty());
+  EXPECT_EQ(why["missed_explorable"]["patches"].get<std::size_t>(), r.missed_patches.size());
+  EXPECT_NEAR(why["missed_explorable"]["area_m2"].get<double>(),
               (100.0 - r.exploration_rate) / 100.0 * r.explorable_area_m2, 1e-6);
+  EXPECT_NEAR(why["missed_explorable"]["unknown_m2"].get<double>() + why["missed_explorable"]["marked_occupied_m2"].get<double>(),
+              why["missed_explorable"]["area_m2"].get<double>(), 1e-9);
   EXPECT_EQ(why["remaining_frontiers_by_fate"]["given_up_stalled"], stalled);
   EXPECT_EQ(why["given_up"].size(), r.give_ups.size());
   EXPECT_EQ(why["given_up"][0]["reason"], "given_up_stalled");

@@ -13,10 +13,13 @@ namespace fhdrl {
 /// when unknown_is_solid, unchanged otherwise.
 OccupancyGrid solid_ground_truth(const OccupancyGrid& ground_truth, bool unknown_is_solid);
 
-/// An 8-connected patch of explorable cells that a map does not know as free (map frame).
-struct UnseenPatch {
+/// An 8-connected patch of explorable cells that a map does not know as free (map frame): cells it
+/// never saw (unknown) and cells it marks occupied where the world is free (a pose error's smear, a
+/// moving obstacle's mark).
+struct MissedPatch {
   Vec2 centroid{0.0, 0.0};  ///< mean of the cell centres, metres
   int cells = 0;
+  int marked_occupied = 0;  ///< of the cells, those the map marks occupied (the rest are unknown)
   double area_m2 = 0.0;
 };
 
@@ -45,9 +48,10 @@ class ExplorableArea {
   double area_m2() const;
   /// Percentage (0..100) of the counted cells that `explored` (same geometry) knows as free.
   double exploration_rate(const OccupancyGrid& explored) const;
-  /// Where the rest is: the counted cells that `explored` (same geometry) does not know as free,
-  /// as 8-connected patches, largest first (ties: lower first cell in row-major order first).
-  std::vector<UnseenPatch> unseen_patches(const OccupancyGrid& explored) const;
+  /// Where the rest is: the counted cells that `explored` (same geometry) does not know as free
+  /// (unknown or occupied there), as 8-connected patches, largest first (ties: lower first cell in
+  /// row-major order first).
+  std::vector<MissedPatch> missed_patches(const OccupancyGrid& explored) const;
 
   /// Incremental exploration_rate: updates the count of counted cells known as free from the cells
   /// of `explored` (same geometry) inside `changed` (cells), which must hold every cell changed

@@ -152,8 +152,8 @@ struct TrialResult {
   std::vector<GiveUpEvent> give_ups;                   ///< in order
   std::vector<RecoveryEvent> recovery_events;          ///< in order
   /// Where the explorable area not known free lay when exploration ended: its 8-connected patches,
-  /// largest first (ExplorableArea::unseen_patches).
-  std::vector<UnseenPatch> unseen_patches;
+  /// largest first (ExplorableArea::missed_patches).
+  std::vector<MissedPatch> missed_patches;
   ReturnResult return_home;
   long long moving_marks_taken_back = 0;  ///< map cells set back after a moving obstacle left (MovedObstacleEraser)
   double moving_obstacle_wait_s = 0.0;    ///< seconds the loop waited to end while marks of moving obstacles were on the map
