@@ -145,7 +145,8 @@ td3_controller:                # --controller td3 (observation layout: from the 
     static_margin: 0.01        # m beyond the robot radius for any other lidar return
     static_range: 1.5          # m: other returns farther than this are ignored
     speed_steps: 4             # forward speeds in the command grid
-    reverse_steps: 0           # reverse speeds the shield may pick (0: forward only, as the policy)
+    reverse_steps: 2           # reverse speeds the shield may pick, down to -max_reverse_v (0: forward only, as the policy)
+    max_reverse_v: 0.26        # m/s the shield may back the robot at, though the policy never reverses (0: forward only)
     omega_steps: 4             # turn rates: 2 * omega_steps + 1 values
     tracker:
       segment_gap: 0.15        # m between returns of one segment
@@ -189,6 +190,7 @@ dynamic_shield:                # on every command the loop sends (classical cont
   static_range: 1.5          # m: other returns farther than this are ignored
   speed_steps: 4             # forward speeds in the command grid
   reverse_steps: 2           # reverse speeds the shield may pick, down to -controller.max_linear_vel
+  max_reverse_v: 0.0         # m/s beyond that limit (0: controller.max_linear_vel alone)
   omega_steps: 4             # turn rates: 2 * omega_steps + 1 values
   tracker:
     segment_gap: 0.15

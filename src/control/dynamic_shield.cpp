@@ -1,6 +1,7 @@
 #include <fhdrl/control/dynamic_shield.hpp>
 #include <fhdrl/core/error.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -19,6 +20,8 @@ void DynamicShieldConfig::validate() const {
           static_range);
   require(speed_steps >= 1 && speed_steps <= 20, "dynamic_shield.speed_steps", "in [1, 20]", speed_steps);
   require(reverse_steps >= 0 && reverse_steps <= 20, "dynamic_shield.reverse_steps", "in [0, 20]", reverse_steps);
+  require(std::isfinite(max_reverse_v) && max_reverse_v >= 0.0, "dynamic_shield.max_reverse_v", ">= 0 m/s",
+          max_reverse_v);
   require(omega_steps >= 1 && omega_steps <= 20, "dynamic_shield.omega_steps", "in [1, 20]", omega_steps);
   tracker.validate();
 }
@@ -45,6 +48,7 @@ DynamicShield::DynamicShield(const DynamicShieldConfig& config, const CommandLim
           ">= 0 m/s", limits.max_reverse_v);
   require(std::isfinite(limits.max_omega) && limits.max_omega > 0.0, "command_limits.max_omega", "> 0 rad/s",
           limits.max_omega);
+  limits_.max_reverse_v = std::max(limits.max_reverse_v, config_.max_reverse_v);
 }
 
 void DynamicShield::reset() {

@@ -251,6 +251,7 @@ void add_shield_fields(FieldTable& t, const std::string& s, DynamicShieldConfig&
   t.add(s, "static_range", d.static_range);
   t.add(s, "speed_steps", d.speed_steps);
   t.add(s, "reverse_steps", d.reverse_steps);
+  t.add(s, "max_reverse_v", d.max_reverse_v);
   t.add(s, "omega_steps", d.omega_steps);
   add_tracker_fields(t, s + ".tracker", d.tracker);
 }

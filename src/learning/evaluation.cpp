@@ -117,7 +117,11 @@ std::string evaluate_weights_file(Td3TrainingConfig config, const std::string& w
   NavEnv env(config.env);
   const EvalResult bare = evaluate_actor(loaded.mlp, env, episodes, seed);
   if (!shield) return bare.to_json();
-  DynamicShield dynamic_shield(Td3ControllerConfig{}.dynamic_shield, command_limits(config.env.observation));
+  // The shield's command goes back into the policy's action range (shield_action), which has no
+  // reverse: here it may not back up.
+  DynamicShieldConfig shield_config = Td3ControllerConfig{}.dynamic_shield;
+  shield_config.max_reverse_v = 0.0;
+  DynamicShield dynamic_shield(shield_config, command_limits(config.env.observation));
   const EvalResult shielded = evaluate_actor(loaded.mlp, env, episodes, seed, &dynamic_shield);
   return shielded_eval_json(shielded, bare);
 }

@@ -282,6 +282,43 @@ TEST(DynamicShield, HeadOnAtFullSpeedIsAvoided) {
   EXPECT_FALSE(shield.intervened());
 }
 
+TEST(DynamicShield, MayBackAwayBeyondThePolicysLimits) {
+  // The robot stands at the origin in a corridor whose walls run along y = +-0.26 m (0.05 m clear of
+  // its 0.21 m disc, so any turning arc meets a wall's returns within 1.5 m at once), and a cylinder
+  // comes head-on from 2.3 m at 0.5 m/s: at 1.3 m after the 2 s of scans. Standing, it arrives after
+  // (1.3 - 0.41) / 0.5 = 1.8 s; backing straight at 0.26 m/s closes the 0.89 m at 0.24 m/s, contact
+  // after 3.7 s, beyond the 2 s horizon. Limits without reverse (a policy that never reverses) keep
+  // the grid forward unless the config's max_reverse_v adds the backing speeds.
+  const CommandLimits forward_only{0.26, 0.0, 1.82};
+  DynamicShieldConfig with_reverse_config;
+  with_reverse_config.reverse_steps = 2;
+  with_reverse_config.max_reverse_v = 0.26;
+  DynamicShield forward(DynamicShieldConfig{}, forward_only);
+  DynamicShield with_reverse(with_reverse_config, forward_only);
+  const Pose2 pose{0.0, 0.0, 0.0};
+  for (int k = 0; k <= 10; ++k) {
+    World world;
+    world.segments.push_back({Vec2(-3.0, 0.26), Vec2(4.0, 0.26)});
+    world.segments.push_back({Vec2(-3.0, -0.26), Vec2(4.0, -0.26)});
+    world.circles.push_back({Vec2(2.3 - 0.1 * k, 0.0), kRadius});
+    const LaserScan scan = cast(world, pose);
+    forward.observe(scan, pose, 0.2 * k);
+    with_reverse.observe(scan, pose, 0.2 * k);
+  }
+  ASSERT_EQ(moving_tracks(with_reverse).size(), 1u);
+  EXPECT_EQ(with_reverse.time_to_contact(Twist{-0.26, 0.0}, pose, true), kInf);
+
+  const Twist policy{0.0, 0.0};
+  const Twist ahead = forward.filter(policy, pose);
+  EXPECT_GE(ahead.v, 0.0);
+  EXPECT_LT(forward.time_to_contact(ahead, pose, true), kInf) << "no forward command keeps clear";
+  const Twist backed = with_reverse.filter(policy, pose);
+  ASSERT_TRUE(with_reverse.intervened());
+  EXPECT_EQ(with_reverse.time_to_contact(backed, pose, true), kInf);
+  EXPECT_LT(backed.v, 0.0);
+  EXPECT_GE(backed.v, -0.26 - 1e-12);
+}
+
 // Constructing with the changed config (or limits) throws ParameterError naming `field`.
 void expect_rejected(const std::function<void(DynamicShieldConfig&, CommandLimits&)>& change,
                      const std::string& field) {
@@ -298,6 +335,7 @@ void expect_rejected(const std::function<void(DynamicShieldConfig&, CommandLimit
 }
 
 TEST(DynamicShield, ConfigValidationNamesTheField) {
+  expect_rejected([](DynamicShieldConfig& c, CommandLimits&) { c.max_reverse_v = -0.1; }, "dynamic_shield.max_reverse_v");
   EXPECT_NO_THROW(DynamicShield(DynamicShieldConfig{}, CommandLimits{}));
   expect_rejected([](auto& c, auto&) { c.horizon_s = 0.0; }, "dynamic_shield.horizon_s");
   expect_rejected([](auto& c, auto&) { c.time_step = 2.5; }, "dynamic_shield.time_step");  // > horizon 2

@@ -25,6 +25,10 @@ struct DynamicShieldConfig {
   double static_range = 1.5;    ///< metres: other returns farther than this are ignored
   int speed_steps = 4;          ///< forward speeds 0, max_v / speed_steps, ..., max_v
   int reverse_steps = 0;        ///< reverse speeds down to -max_reverse_v (0: never reverse)
+  /// m/s: a backing speed the shield may use beyond its command limits' own max_reverse_v (the
+  /// larger of the two counts), so that a policy that never reverses can still be backed out of an
+  /// obstacle's way. 0 adds nothing.
+  double max_reverse_v = 0.0;
   int omega_steps = 4;          ///< turn rates -max_omega .. max_omega in 2 * omega_steps + 1 values
   MovingObstacleTrackerConfig tracker;
 

@@ -20,6 +20,17 @@ namespace fhdrl {
 /// Metres the TD3 safety filter's disc exceeds the robot's footprint radius (see collision below).
 inline constexpr double kTd3SafetyRadiusMargin = 0.01;
 
+/// The TD3 controller's dynamic shield: DynamicShieldConfig's defaults, but it may back the robot
+/// away from an obstacle that comes at it (two reverse speeds, down to the waffle_pi's top speed
+/// 0.26 m/s), which the policy itself never does. Over the moving-obstacles acceptance's 60
+/// `nf-td3` trials that took the contacts with moving obstacles from 0.73 to 0.57 per 100 s.
+inline DynamicShieldConfig td3_dynamic_shield_defaults() {
+  DynamicShieldConfig c;
+  c.reverse_steps = 2;
+  c.max_reverse_v = 0.26;
+  return c;
+}
+
 struct Td3ControllerConfig {
   enum class GoalMode {
     Carrot,    ///< a point `lookahead` metres further along the A* path (default)
@@ -58,7 +69,7 @@ struct Td3ControllerConfig {
   /// Moving obstacles tracked from the lidar: a command that would meet one within the horizon is
   /// replaced by the grid command whose first predicted contact comes latest (DynamicShield). It
   /// acts before the costmap safety filter and never where no moving obstacle is predicted.
-  DynamicShieldConfig dynamic_shield;
+  DynamicShieldConfig dynamic_shield = td3_dynamic_shield_defaults();
   /// Where the safety filter has refused the policy for handover_after_s seconds with nothing but
   /// turns on the spot in between (no command that drives got through), the
   /// fallback tracker (set_fallback: the classical controller, when the factory builds this one)
