@@ -1,6 +1,7 @@
 #include <fhdrl/core/error.hpp>
 #include <fhdrl/core/grid_line.hpp>
 #include <fhdrl/exploration/explorable_area.hpp>
+#include <fhdrl/sim/static_geometry.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -10,10 +11,19 @@ namespace fhdrl {
 
 OccupancyGrid solid_ground_truth(const OccupancyGrid& ground_truth, bool unknown_is_solid) {
   OccupancyGrid solid = ground_truth;
-  if (unknown_is_solid)
-    for (std::int8_t& v : solid.data)
-      if (OccupancyGrid::classify(v) == CellState::Unknown) v = OccupancyGrid::kOccupied;
+  for (std::size_t i = 0; i < solid.data.size(); ++i)
+    if (is_solid_cell(ground_truth, ground_truth.geometry.cell(i), unknown_is_solid)) solid.data[i] = OccupancyGrid::kOccupied;
   return solid;
+}
+
+MissedTotals missed_totals(const std::vector<MissedPatch>& patches) {
+  MissedTotals t;
+  for (const MissedPatch& p : patches) {
+    t.area_m2 += p.area_m2;
+    t.marked_occupied_m2 += p.area_m2 * p.marked_occupied / p.cells;
+  }
+  t.unknown_m2 = t.area_m2 - t.marked_occupied_m2;
+  return t;
 }
 
 ExplorableArea::ExplorableArea(const OccupancyGrid& ground_truth, const Pose2& start, const InflationConfig& inflation,
@@ -99,10 +109,7 @@ double ExplorableArea::exploration_rate(const OccupancyGrid& explored) const {
 
 std::vector<MissedPatch> ExplorableArea::missed_patches(const OccupancyGrid& explored) const {
   const GridGeometry& g = geometry_;
-  const auto missed = [&](std::size_t i) {
-    const std::int8_t v = explored.data[i];
-    return mask_[i] && !(v >= 0 && v < OccupancyGrid::kOccupiedThreshold);
-  };
+  const auto missed = [&](std::size_t i) { return mask_[i] && OccupancyGrid::classify(explored.data[i]) != CellState::Free; };
   std::vector<std::uint8_t> visited(mask_.size(), 0);
   std::vector<std::size_t> queue;
   std::vector<MissedPatch> patches;
@@ -116,7 +123,7 @@ std::vector<MissedPatch> ExplorableArea::missed_patches(const OccupancyGrid& exp
       const Cell c = g.cell(queue[head]);
       sum_x += c.x;
       sum_y += c.y;
-      occupied += explored.data[queue[head]] >= OccupancyGrid::kOccupiedThreshold ? 1 : 0;
+      occupied += OccupancyGrid::classify(explored.data[queue[head]]) == CellState::Occupied ? 1 : 0;
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
           const Cell n{c.x + dx, c.y + dy};

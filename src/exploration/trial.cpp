@@ -405,14 +405,9 @@ struct ExplorationTrial::Impl {
     }
     os << ". The ground truth: " << result.exploration_rate << " % of the explorable area is known free";
     if (!result.missed_patches.empty()) {
-      int cells = 0, occupied = 0;
-      for (const MissedPatch& p : result.missed_patches) {
-        cells += p.cells;
-        occupied += p.marked_occupied;
-      }
-      const double cell_m2 = truth.geometry.resolution * truth.geometry.resolution;
+      const MissedTotals missed = missed_totals(result.missed_patches);
       const MissedPatch& largest = result.missed_patches.front();
-      os << " (of the rest, " << (cells - occupied) * cell_m2 << " m2 unseen and " << occupied * cell_m2
+      os << " (of the rest, " << missed.unknown_m2 << " m2 unseen and " << missed.marked_occupied_m2
          << " m2 marked occupied, in " << result.missed_patches.size() << " patch(es); the largest, "
          << largest.area_m2 << " m2, around (" << largest.centroid.x() << ", " << largest.centroid.y() << "))";
     }

@@ -46,20 +46,16 @@ nlohmann::ordered_json why_it_ended(const TrialResult& r) {
         {{"t_s", e.t_s}, {"robot", xy(e.robot)}, {"trigger", e.start_blocked ? "start_blocked" : "no_progress"}});
   why["recoveries"] = recoveries;
   // Where the explorable area not known free lies: the totals and the largest patches.
-  double missed_m2 = 0.0, occupied_m2 = 0.0;
-  for (const MissedPatch& p : r.missed_patches) {
-    missed_m2 += p.area_m2;
-    occupied_m2 += p.area_m2 * p.marked_occupied / p.cells;
-  }
+  const MissedTotals missed = missed_totals(r.missed_patches);
   nlohmann::ordered_json largest = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < r.missed_patches.size() && i < kListedMissedPatches; ++i) {
     const MissedPatch& p = r.missed_patches[i];
     largest.push_back(
         {{"centroid", xy(p.centroid)}, {"area_m2", p.area_m2}, {"cells", p.cells}, {"marked_occupied", p.marked_occupied}});
   }
-  why["missed_explorable"] = {{"area_m2", missed_m2},
-                              {"unknown_m2", missed_m2 - occupied_m2},
-                              {"marked_occupied_m2", occupied_m2},
+  why["missed_explorable"] = {{"area_m2", missed.area_m2},
+                              {"unknown_m2", missed.unknown_m2},
+                              {"marked_occupied_m2", missed.marked_occupied_m2},
                               {"patches", r.missed_patches.size()},
                               {"largest", largest}};
   why["moving_obstacles"] = {{"marks_taken_back", r.moving_marks_taken_back},

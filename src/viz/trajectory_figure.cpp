@@ -31,7 +31,7 @@ const cv::Scalar kFrontier(0, 0, 230);
 const cv::Scalar kObstacle(30, 120, 200);
 const cv::Scalar kStall(0, 200, 230);
 const cv::Scalar kFrontierLeft(200, 0, 200);
-const cv::Vec3b kUnseen(120, 120, 250);  // explorable, not known free
+const cv::Vec3b kMissed(120, 120, 250);  // explorable, not known free
 
 // Ground truth faint (what is still unknown to the robot), the explored map dark over it.
 cv::Mat base_image(const TrajectoryFigure& f, int scale) {
@@ -47,7 +47,7 @@ cv::Mat base_image(const TrajectoryFigure& f, int scale) {
       const CellState known = f.explored ? f.explored->state(c) : truth;
       cv::Vec3b colour;
       if (known == CellState::Free) colour = {255, 255, 255};
-      else if (explorable && (*explorable)[g.index(c)]) colour = kUnseen;
+      else if (explorable && (*explorable)[g.index(c)]) colour = kMissed;
       else if (known == CellState::Occupied) colour = {30, 30, 30};
       else if (truth == CellState::Occupied) colour = {175, 175, 175};
       else if (truth == CellState::Free) colour = {222, 222, 222};

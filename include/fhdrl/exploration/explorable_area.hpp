@@ -23,6 +23,14 @@ struct MissedPatch {
   double area_m2 = 0.0;
 };
 
+/// What a set of missed patches adds up to, square metres.
+struct MissedTotals {
+  double area_m2 = 0.0;             ///< all of it
+  double unknown_m2 = 0.0;          ///< cells the map never saw
+  double marked_occupied_m2 = 0.0;  ///< cells the map marks occupied
+};
+MissedTotals missed_totals(const std::vector<MissedPatch>& patches);
+
 /// Free ground-truth cells that count towards the exploration rate. A cell counts when it is
 /// free and lies within the robot's body reach of a cell its centre can reach from the start:
 /// centre cells are the costmap cells below inscribed cost (the same rule the planner obeys), 8-connected
