@@ -67,6 +67,8 @@ planner:
   cost_weight: 3.0             # A* step cost = length * (1 + w * cost / 252)
   allow_unknown: false
   unknown_cost: 252.0
+  turn_clearance_m: 0.26       # m from lethal cells within which the box cannot turn in place (corner 0.208 + margin 0.02 + ~half a cell)
+  turn_band_weight: 3.0        # extra step cost per metre in that band: paths keep out of it where the space allows (0: off)
 heuristic:
   selector: fh                 # fh | fh-as-coded | nf | cfe | gdae | explore-lite | fh-path | gain | tour
   alpha: 1.6                   # D: where the slope begins (m)

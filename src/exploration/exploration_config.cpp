@@ -164,6 +164,8 @@ void add_map_fields(FieldTable& t, ExplorationConfig& c) {
   t.add("planner", "cost_weight", c.planner.cost_weight);
   t.add("planner", "allow_unknown", c.planner.allow_unknown);
   t.add("planner", "unknown_cost", c.planner.unknown_cost);
+  t.add("planner", "turn_clearance_m", c.planner.turn_clearance_m);
+  t.add("planner", "turn_band_weight", c.planner.turn_band_weight);
 }
 
 void add_heuristic_fields(FieldTable& t, ExplorationConfig& c) {

@@ -120,7 +120,7 @@ struct ExplorationTrial::Impl {
         detector(config.frontier),
         clusters(config.frontier),
         selector(chooser ? std::move(chooser) : make_selector(config.selector, config.heuristic)),
-        planner(config.planner),
+        planner(config.planner, config.inflation),
         controller(ctrl ? std::move(ctrl) : std::make_unique<RegulatedPurePursuit>(config.controller)),
         recovery(make_default_recovery({}, {}, {}, config.loop.escape ? std::optional<EscapeConfig>(EscapeConfig{})
                                                                       : std::nullopt)),

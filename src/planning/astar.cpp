@@ -11,6 +11,10 @@ namespace fhdrl {
 void PlannerConfig::validate() const {
   require(std::isfinite(cost_weight) && cost_weight >= 0.0, "PlannerConfig.cost_weight", "finite and >= 0",
           cost_weight);
+  require(std::isfinite(turn_clearance_m) && turn_clearance_m >= 0.0 && turn_clearance_m <= 10.0,
+          "PlannerConfig.turn_clearance_m", "in [0, 10] m", turn_clearance_m);
+  require(std::isfinite(turn_band_weight) && turn_band_weight >= 0.0 && turn_band_weight <= 1000.0,
+          "PlannerConfig.turn_band_weight", "in [0, 1000]", turn_band_weight);
   require(std::isfinite(unknown_cost) && unknown_cost >= 0.0 && unknown_cost <= Costmap::kMaxInflated,
           "PlannerConfig.unknown_cost", "in [0, 252]", unknown_cost);
 }
@@ -39,7 +43,21 @@ struct HeapOrder {
 
 }  // namespace
 
-AStarPlanner::AStarPlanner(const PlannerConfig& config) : config_(config) { config_.validate(); }
+AStarPlanner::AStarPlanner(const PlannerConfig& config, const InflationConfig& inflation)
+    : config_(config), inflation_(inflation) {
+  config_.validate();
+  inflation_.validate();
+}
+
+double AStarPlanner::tight_band_cost(double resolution) {
+  if (resolution != band_resolution_) {
+    band_resolution_ = resolution;
+    band_cost_ = 256.0;
+    if (config_.turn_band_weight > 0.0 && config_.turn_clearance_m > inflation_.inscribed_radius)
+      band_cost_ = CostmapInflater::cost_at_distance(config_.turn_clearance_m / resolution, resolution, inflation_);
+  }
+  return band_cost_;
+}
 
 void AStarPlanner::prepare(std::size_t cells) {
   if (seen_stamp_.size() != cells) {
@@ -73,6 +91,8 @@ bool AStarPlanner::search(const Costmap& costmap, Cell start, Cell goal) {
   prepare(geo.size());
   const double res = geo.resolution;
   const double weight = config_.cost_weight / Costmap::kMaxInflated;
+  const double band_cost = tight_band_cost(res);
+  const double band_weight = config_.turn_band_weight;
   const auto start_index = static_cast<std::int32_t>(geo.index(start));
   const auto goal_index = static_cast<std::int32_t>(geo.index(goal));
   seen_stamp_[start_index] = stamp_;
@@ -106,7 +126,7 @@ bool AStarPlanner::search(const Costmap& costmap, Cell start, Cell goal) {
         if (enter_cost(here, costmap.at({n.x, c.y})) < 0.0 || enter_cost(here, costmap.at({c.x, n.y})) < 0.0) continue;
         step = res * kSqrt2;
       }
-      const double g = top.g + step * (1.0 + weight * cell_cost);
+      const double g = top.g + step * (1.0 + weight * cell_cost + (cell_cost >= band_cost ? band_weight : 0.0));
       if (seen_stamp_[ni] == stamp_ && g >= g_[ni]) continue;
       seen_stamp_[ni] = stamp_;
       g_[ni] = g;

@@ -1,4 +1,5 @@
 #include <fhdrl/core/error.hpp>
+#include <fhdrl/core/occupancy_grid.hpp>
 #include <fhdrl/core/rng.hpp>
 #include <fhdrl/planning/astar.hpp>
 #include <fhdrl/planning/path_utils.hpp>
@@ -14,6 +15,13 @@ namespace fhdrl {
 namespace {
 
 const double kSqrt2 = std::sqrt(2.0);
+
+// The cost term alone, without the tight band's extra charge (the tests of the band are below).
+PlannerConfig cost_only() {
+  PlannerConfig c;
+  c.turn_band_weight = 0.0;
+  return c;
+}
 
 // '.' free, '#' lethal, 'I' inscribed, '?' unknown, 'h' 252 (most expensive passable), 'm' 126.
 // First row is the top (largest y), as grid_from_ascii draws it.
@@ -110,7 +118,7 @@ TEST(AStar, AvoidsCostBandWhenDetourIsCheaper) {
       "...........",
       "...........",
   });
-  AStarPlanner planner;
+  AStarPlanner planner(cost_only());
   const PlanResult r = planner.plan(cm, Cell{5, 0}, Cell{5, 8});
   ASSERT_EQ(r.status, PlanResult::Status::Ok);
   EXPECT_NEAR(r.cost, (6.0 * kSqrt2 + 6.0) * 0.1, 1e-9);
@@ -118,7 +126,9 @@ TEST(AStar, AvoidsCostBandWhenDetourIsCheaper) {
   expect_valid_cells(r, cm);
 
   // Without the cost term the straight 8-cell crossing wins.
-  AStarPlanner geometric(PlannerConfig{0.0, false, 252.0});
+  PlannerConfig geometric_config = cost_only();
+  geometric_config.cost_weight = 0.0;
+  AStarPlanner geometric(geometric_config);
   const PlanResult g = geometric.plan(cm, Cell{5, 0}, Cell{5, 8});
   EXPECT_NEAR(g.cost, 0.8, 1e-9);
 }
@@ -128,7 +138,7 @@ TEST(AStar, CrossesCostBandWhenDetourIsTooLong) {
   std::vector<std::string> rows(9, std::string(31, '.'));
   for (int r = 4; r <= 6; ++r) rows[r] = std::string(30, 'h') + ".";
   const Costmap cm = costmap_from_rows(rows);
-  AStarPlanner planner;
+  AStarPlanner planner(cost_only());
   const PlanResult r = planner.plan(cm, Cell{5, 0}, Cell{5, 8});
   ASSERT_EQ(r.status, PlanResult::Status::Ok);
   EXPECT_NEAR(r.cost, 17.0 * 0.1, 1e-9);
@@ -249,7 +259,8 @@ TEST(AStar, WorldOverloadPutsExactEndpoints) {
 }
 
 // Independent check of optimality: plain Bellman-Ford relaxation with the same step rule.
-double reference_cost(const Costmap& cm, Cell s, Cell t, double w) {
+// `band` is the lowest cost charged `band_w` more per unit of length (the tight band).
+double reference_cost(const Costmap& cm, Cell s, Cell t, double w, int band = 256, double band_w = 0.0) {
   const GridGeometry& g = cm.geometry;
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<double> d(g.size(), inf);
@@ -268,7 +279,7 @@ double reference_cost(const Costmap& cm, Cell s, Cell t, double w) {
             if (!ok(n)) continue;
             if (dx != 0 && dy != 0 && (!ok({x + dx, y}) || !ok({x, y + dy}))) continue;
             const double len = (dx != 0 && dy != 0 ? std::sqrt(2.0) : 1.0) * g.resolution;
-            const double nd = dc + len * (1.0 + w * cm.at(n) / 252.0);
+            const double nd = dc + len * (1.0 + w * cm.at(n) / 252.0 + (cm.at(n) >= band ? band_w : 0.0));
             if (nd < d[g.index(n)] - 1e-12) {
               d[g.index(n)] = nd;
               changed = true;
@@ -282,6 +293,10 @@ double reference_cost(const Costmap& cm, Cell s, Cell t, double w) {
 TEST(AStar, MatchesBruteForceOnRandomMapsAndReusesBuffers) {
   Rng rng(42);
   AStarPlanner planner;  // one planner for every map: buffers and stamps are reused
+  // The default tight band at 0.1 m cells: the cost at 0.26 m with Nav2's defaults here, by hand
+  // floor(252 * exp(-3 * (0.26 - 0.21))) = floor(216.9) = 216, charged 3 more per unit of length.
+  const int band = 216;
+  ASSERT_EQ(CostmapInflater::cost_at_distance(2.6, 0.1, InflationConfig{}), band);
   const std::uint8_t values[] = {0, 0, 0, 0, 40, 120, 200, 252, 253, 254};
   int solved = 0;
   for (int trial = 0; trial < 30; ++trial) {
@@ -292,7 +307,7 @@ TEST(AStar, MatchesBruteForceOnRandomMapsAndReusesBuffers) {
     const Cell s{0, 0}, t{w - 1, h - 1};
     cm.at(s) = 0;
     cm.at(t) = 0;
-    const double ref = reference_cost(cm, s, t, 3.0);
+    const double ref = reference_cost(cm, s, t, 3.0, band, 3.0);
     const PlanResult r = planner.plan(cm, s, t);
     if (std::isinf(ref)) {
       EXPECT_EQ(r.status, PlanResult::Status::NoPath) << "trial " << trial;
@@ -319,6 +334,79 @@ TEST(AStar, ConfigValidationNamesField) {
   cfg = {};
   cfg.unknown_cost = 300.0;
   EXPECT_THROW(cfg.validate(), ParameterError);
+  for (const double bad : {-0.1, std::nan("")}) {
+    cfg = {};
+    cfg.turn_clearance_m = bad;
+    try {
+      cfg.validate();
+      FAIL();
+    } catch (const ParameterError& e) {
+      EXPECT_EQ(e.field(), "PlannerConfig.turn_clearance_m");
+    }
+    cfg = {};
+    cfg.turn_band_weight = bad;
+    try {
+      cfg.validate();
+      FAIL();
+    } catch (const ParameterError& e) {
+      EXPECT_EQ(e.field(), "PlannerConfig.turn_band_weight");
+    }
+  }
+}
+
+// Issue 15 §3: in a 0.6 m corridor with a right-angle bend, the plan cut the inner corner 0.23 m
+// from it, where the robot's box could drive along the path but not turn onto the next leg. With
+// the tight band the path keeps the turn clearance everywhere the corridor allows it.
+TEST(AStar, KeepsTheTurnClearanceInABentCorridor) {
+  // 5 cm cells; the corridor runs right along y in [1.0, 1.6] from x = 0.2 to 2.4, then up along
+  // x in [1.8, 2.4] to y = 3.6. Everything else is wall.
+  const double res = 0.05;
+  GridGeometry g{60, 80, res, {0.0, 0.0}};
+  OccupancyGrid grid(g, OccupancyGrid::kOccupied);
+  auto open = [&](double x0, double y0, double x1, double y1) {
+    for (int y = 0; y < g.height; ++y)
+      for (int x = 0; x < g.width; ++x) {
+        const Vec2 c = g.center({x, y});
+        if (c.x() > x0 && c.x() < x1 && c.y() > y0 && c.y() < y1) grid.at({x, y}) = OccupancyGrid::kFree;
+      }
+  };
+  open(0.2, 1.0, 2.4, 1.6);
+  open(1.8, 1.0, 2.4, 3.6);
+  const Costmap cm = inflate(grid, InflationConfig{});
+  // Distance from a cell centre to the nearest occupied cell centre, by brute force.
+  auto clearance = [&](Cell c) {
+    double best = std::numeric_limits<double>::infinity();
+    for (int y = 0; y < g.height; ++y)
+      for (int x = 0; x < g.width; ++x)
+        if (grid.at({x, y}) == OccupancyGrid::kOccupied) best = std::min(best, std::hypot(x - c.x, y - c.y) * res);
+    return best;
+  };
+  const Vec2 from{0.6, 1.3}, to{2.1, 3.2};
+  auto min_clearance = [&](const PlannerConfig& config) {
+    AStarPlanner planner(config);
+    const PlanResult r = planner.plan(cm, from, to);
+    EXPECT_TRUE(r.ok());
+    double m = std::numeric_limits<double>::infinity();
+    for (const Cell& c : r.cells) m = std::min(m, clearance(c));
+    return m;
+  };
+  const PlannerConfig defaults;
+  EXPECT_GE(min_clearance(defaults), defaults.turn_clearance_m);
+  // Without the band the cost term alone lets the path cut the inner corner.
+  EXPECT_LT(min_clearance(cost_only()), defaults.turn_clearance_m);
+}
+
+// Where the only way is through the band (a door narrower than twice the turn clearance), the
+// band costs but does not block.
+TEST(AStar, PassesThroughTheTightBandWhereItMust) {
+  std::vector<std::string> rows(9, std::string(11, '.'));
+  rows[4] = std::string(11, 'h');  // a row of 252-cost cells all across
+  const Costmap cm = costmap_from_rows(rows);
+  AStarPlanner planner;
+  const PlanResult r = planner.plan(cm, Cell{5, 0}, Cell{5, 8});
+  ASSERT_EQ(r.status, PlanResult::Status::Ok);
+  // Straight across: 8 steps of 0.1 m, 7 free and one 252-cost cell (1 + 3 + 3 = 7 per length).
+  EXPECT_NEAR(r.cost, (7.0 + 7.0) * 0.1, 1e-9);
 }
 
 }  // namespace
