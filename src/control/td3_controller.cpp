@@ -114,7 +114,8 @@ void Td3Controller::reset() {
   observation_.reset_history();
   shield_.reset();
   if (fallback_) fallback_->reset();
-  refused_since_ = -1.0;
+  stalled_since_ = -1.0;
+  turning_to_heading_ = shielded_ = false;
   handing_over_ = false;
   handover_travel_ = 0.0;
   handovers_ = 0;
@@ -132,7 +133,7 @@ ControlOutput Td3Controller::fallback_step(const ControlInput& in) {
   if (handover_travel_ >= config_.handover_distance) {
     handing_over_ = false;  // far enough: the policy drives again from its next action
     last_bucket_ = -1;
-    refused_since_ = -1.0;
+    stalled_since_ = -1.0;
     out.status = ControlOutput::Status::Blocked;
     return out;
   }
@@ -190,14 +191,17 @@ ControlOutput Td3Controller::compute(const ControlInput& in) {
       const double omega = std::min(config_.rotate_to_heading_omega, config_.observation.max_omega);
       policy_command_ = {0.0, std::clamp(2.0 * bearing, -omega, omega)};
       ++rotations_;
+      turning_to_heading_ = true;
     } else {
+      turning_to_heading_ = false;
       actor_.forward(obs_.data(), action_);
       policy_command_ = observation_.action_to_command(action_);
       ++actions_;
     }
     shield_.observe(*in.scan, in.pose, in.time);
     action_command_ = shield_.filter(policy_command_, in.pose);
-    shield_interventions_ += shield_.intervened();
+    shielded_ = shield_.intervened();
+    shield_interventions_ += shielded_;
   }
   out.command = action_command_;
   if (config_.safety_filter && in.costmap != nullptr &&
@@ -211,18 +215,23 @@ ControlOutput Td3Controller::compute(const ControlInput& in) {
                          !checker_.trajectory_collides(*in.costmap, in.pose, turn, config_.safety_horizon_s,
                                                        config_.safety_distance);
     out.command = turn_ok ? turn : Twist{};
-    if (refused_since_ < 0.0) refused_since_ = in.time;
-    if (fallback_ && config_.handover_after_s > 0.0 && in.time - refused_since_ >= config_.handover_after_s - 1e-9) {
-      // The policy cannot find a way the filter accepts: the tracker drives for a while.
-      handing_over_ = true;
-      ++handovers_;
-      handover_travel_ = 0.0;
-      last_position_ = robot;
-      const ControlOutput tracked = fallback_step(in);
-      if (handing_over_) return tracked;
-    }
-  } else if (std::abs(out.command.v) > kDrivingSpeed) {
-    refused_since_ = -1.0;  // turning on the spot between refusals is no way through
+    if (stalled_since_ < 0.0) stalled_since_ = in.time;
+  } else if (std::abs(out.command.v) > kDrivingSpeed || turning_to_heading_ || shielded_) {
+    stalled_since_ = -1.0;  // driving, turning to face the goal or waiting for a moving obstacle
+  } else if (stalled_since_ < 0.0) {
+    stalled_since_ = in.time;  // the policy stands (it may turn on the spot: that is no way through)
+  }
+  // For handover_after_s nothing that drives has got through: the filter kept refusing, or the
+  // policy stood where the walls are close (it was trained to keep clear of them). The tracker
+  // drives for a while.
+  if (fallback_ && config_.handover_after_s > 0.0 && stalled_since_ >= 0.0 &&
+      in.time - stalled_since_ >= config_.handover_after_s - 1e-9) {
+    handing_over_ = true;
+    ++handovers_;
+    handover_travel_ = 0.0;
+    last_position_ = robot;
+    const ControlOutput tracked = fallback_step(in);
+    if (handing_over_) return tracked;
   }
   sent_command_ = out.command;
   return out;

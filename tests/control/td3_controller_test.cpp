@@ -576,6 +576,48 @@ TEST_F(ControllerFixture, TheFallbackTrackerDrivesWhereTheFilterKeepsRefusingThe
   EXPECT_EQ(alone.handovers() + off.handovers(), 0);
 }
 
+// The policy stands (v ~ 1e-5 m/s) on open ground: no refusal, but nothing that drives gets out,
+// as the trained policy does at the mouth of a 0.5 m corridor. After handover_after_s the tracker
+// drives. Turning on the spot to face the goal is not standing.
+TEST_F(ControllerFixture, TheFallbackTrackerDrivesWhereThePolicyStands) {
+  Mlp standing = steering_actor();
+  standing.layer(0).bias(0) = -5.0f;  // a0 = tanh(-5): v = 0.5 * (1 + a0) * 0.26 ~ 1e-5 m/s
+  Td3ControllerConfig c;
+  c.handover_after_s = 1.0;
+  c.handover_distance = 0.5;
+  auto make_standing = [&] { return Td3Controller(standing, PolicyObservation(c.observation).metadata(), c, "standing"); };
+  Td3Controller ctrl = make_standing();
+  int paths = 0;
+  ctrl.set_path({Vec2(0.0, 0.0), Vec2(3.0, 0.0)});
+  ctrl.set_fallback(std::make_unique<FixedTracker>(&paths));
+  ControlInput in;
+  in.scan = &scan;
+  in.pose = Pose2{0.0, 0.0, 0.0};  // facing the goal: no turn to heading
+  for (int k = 0; k < 20; ++k) {
+    in.time = 0.05 * k;
+    const ControlOutput out = ctrl.compute(in);
+    EXPECT_EQ(out.status, ControlOutput::Status::Running) << k;
+    EXPECT_LT(out.command.v, 0.001) << k;
+  }
+  EXPECT_EQ(ctrl.handovers(), 0);
+  EXPECT_EQ(ctrl.interventions(), 0) << "nothing was refused";
+  in.time = 1.0;
+  EXPECT_DOUBLE_EQ(ctrl.compute(in).command.v, 0.1) << "one second standing: the tracker drives";
+  EXPECT_EQ(ctrl.handovers(), 1);
+
+  // Facing away from the goal the controller turns to face it, for as long as it takes.
+  Td3Controller turning = make_standing();
+  turning.set_path({Vec2(0.0, 0.0), Vec2(3.0, 0.0)});
+  turning.set_fallback(std::make_unique<FixedTracker>(&paths));
+  in.pose = Pose2{0.0, 0.0, M_PI};
+  for (int k = 0; k < 60; ++k) {
+    in.time = 0.05 * k;
+    EXPECT_GT(std::abs(turning.compute(in).command.omega), 0.5) << k;
+  }
+  EXPECT_EQ(turning.handovers(), 0);
+  EXPECT_GT(turning.rotations(), 10);
+}
+
 TEST_F(ControllerFixture, VisibleCarrotDoesNotCutACorner) {
   // An L-shaped path around a block whose lower-left corner is at (0.5, 0.5) m.
   GridGeometry g;

@@ -70,8 +70,9 @@ struct Td3ControllerConfig {
   /// replaced by the grid command whose first predicted contact comes latest (DynamicShield). It
   /// acts before the costmap safety filter and never where no moving obstacle is predicted.
   DynamicShieldConfig dynamic_shield = td3_dynamic_shield_defaults();
-  /// Where the safety filter has refused the policy for handover_after_s seconds with nothing but
-  /// turns on the spot in between (no command that drives got through), the
+  /// Where for handover_after_s seconds no command that drives got out (the safety filter kept
+  /// refusing the policy, or the policy stood, perhaps turning on the spot, where walls are close;
+  /// turning to face the goal and waiting for a moving obstacle do not count), the
   /// fallback tracker (set_fallback: the classical controller, when the factory builds this one)
   /// drives along the same path for handover_distance metres of travel, then the policy resumes.
   /// The policy steers to a few centimetres; a door 0.50 m wide leaves the filter's disc 3 cm a
@@ -152,7 +153,9 @@ class Td3Controller : public Controller {
   std::int64_t rotations_ = 0;
   std::int64_t shield_interventions_ = 0;
   std::unique_ptr<Controller> fallback_;
-  double refused_since_ = -1.0;  // s, start of the current run of filter refusals; < 0: none
+  double stalled_since_ = -1.0;     // s, since when no command that drives got out; < 0: it drives
+  bool turning_to_heading_ = false;  // the last action turns on the spot to face the goal
+  bool shielded_ = false;            // the dynamic shield changed the last action
   bool handing_over_ = false;
   double handover_travel_ = 0.0;  // metres driven under the fallback in this handover
   Vec2 last_position_{0.0, 0.0};
