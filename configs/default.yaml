@@ -62,7 +62,7 @@ frontier:
   goal_search_radius_m: 1.5
   start_search_radius_m: 0.5
   max_wall_contact_fraction: 0.5
-  min_passage_m: 0.0           # > 0 (e.g. 0.45): shorter frontiers are kept when they span a passage (a wall at each end); 0: off
+  min_passage_m: 0.5           # shorter frontiers are kept when they span a passage this wide (a wall at each end); 0: off
 planner:
   cost_weight: 3.0             # A* step cost = length * (1 + w * cost / 252)
   allow_unknown: false

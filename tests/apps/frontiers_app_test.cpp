@@ -59,7 +59,8 @@ void check_json(const std::string& text, const Vec2& robot, double alpha, double
   for (std::size_t i = 0; i < frontiers.size(); ++i) {
     const auto& f = frontiers[i];
     EXPECT_EQ(f["id"].get<std::size_t>(), i);
-    EXPECT_GE(f["length_m"].get<double>(), 0.75 - 1e-9);  // the default min size
+    // The default min size, or the default min passage for a frontier that spans a passage.
+    EXPECT_GE(f["length_m"].get<double>(), 0.5 - 1e-9);
     const Vec2 c(f["centroid"][0].get<double>(), f["centroid"][1].get<double>());
     const double D = static_cast<double>(reference_D((c - robot).norm(), alpha, beta));
     ASSERT_FALSE(f["D"].is_null());

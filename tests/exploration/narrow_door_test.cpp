@@ -29,14 +29,15 @@ OccupancyGrid door_world(double door) {
   return make_world(6.0, 4.0, {{2.9, 0.0, 3.1, 2.0 - door / 2}, {2.9, 2.0 + door / 2, 3.1, 4.0}});
 }
 
-// A room (0..3 x 0..5) and, through a 0.6 m opening, a corridor 0.6 m wide that runs right and
-// then turns up into a second room at the top right.
-OccupancyGrid bend_world() {
+// A room (0..3 x 0..6) and, through an opening `width` metres wide, a corridor of that width that
+// runs right and then turns up into a second room at the top right (y 3.8..6).
+OccupancyGrid bend_world(double width) {
+  const double top = 1.0 + width, leg = 6.0 - width;
   return make_world(7.0, 6.0,
-                    {{3.0, 0.0, 3.2, 1.0}, {3.0, 1.6, 3.2, 6.0},     // the room's right wall, opening y 1.0..1.6
-                     {3.2, 1.6, 5.4, 6.0 - 2.2},                     // above the corridor (up to y 3.8)
-                     {6.0, 0.0, 7.0, 3.8},                           // right of the vertical leg (x 5.4..6.0)
-                     {3.2, 0.0, 7.0, 1.0}});                         // below the corridor (y 1.0..1.6)
+                    {{3.0, 0.0, 3.2, 1.0}, {3.0, top, 3.2, 6.0},  // the room's right wall, opening y 1.0..top
+                     {3.2, top, leg, 3.8},                        // above the corridor
+                     {6.0, 0.0, 7.0, 3.8},                        // right of the vertical leg (x leg..6.0)
+                     {3.2, 0.0, 7.0, 1.0}});                      // below the corridor (y 1.0..top)
 }
 
 void expect_explored(const OccupancyGrid& world, const std::string& controller, const std::string& what) {
@@ -72,28 +73,17 @@ TEST(NarrowPassages, DoorsFromHalfAMetreArePassableWithTheTd3Controller) {
   for (const double door : {0.50, 0.55, 0.60}) expect_explored(door_world(door), "td3", "door " + std::to_string(door));
 }
 
-// Known failure, kept as the acceptance of issue 15 §3 (not met): a 0.60 m corridor is never
-// entered by either controller because the frontier across it is shorter than
-// frontier.min_size_m (0.75 m), so no goal is ever placed there (no_frontiers at 67 %).
-// With frontier.min_passage_m = 0.45 (off by default) the TD3 controller gets through the bend and
-// the classical one stalls in it (goals_exhausted at 75 %): the A* path cuts the bend's inner
-// corner 0.23 m from it, where the box turning along the path would bring a corner (0.208 m from
-// the centre, plus the 0.02 m contact margin) onto the wall, so every command is refused while the
-// robot already faces the carrot. Turning in the middle of the bend would pass. Measured in session
-// 9 (the robot wedged at 0.234 m from the corner, yaw 0.66): the arc is not the only thing that
-// stops it. The lidar stop band (scan_blocks_motion: |y| <= collision.robot_radius, 0.21 m, where
-// the box is 0.153 m wide a side) and the centre's inscribed cell forbid any forward motion, and
-// none of its 7 recoveries moved it (the back-up checks the same 0.21 m band); replanning from there
-// with a wider berth (planner.cost_weight 10) does not help either. With cost_weight 10 from the
-// first plan, the classical run completes (100 %), so a path that keeps its berth in tight bends
-// is the likely fix, at the price of longer paths elsewhere. The escape recovery (session 12) takes
-// the robot round the bend when it runs after every recovery, but as the last resort it does not run
-// there (the spin turns the robot), and running it after every recovery drove robots on willow_full
-// into passages they could not leave.
-TEST(NarrowPassages, DISABLED_ACorridorWithABendIsPassableWithBothControllers) {
-  const OccupancyGrid world = bend_world();
-  expect_far_room_counts(world, {6.5, 5.0});
-  for (const std::string controller : {"classical", "td3"}) expect_explored(world, controller, "bent corridor");
+// The corridor's frontier is shorter than frontier.min_size_m (0.75 m); it is kept because it spans a
+// passage (frontier.min_passage_m, 0.5 m). In the bend, the plan keeps the turn clearance
+// (planner.turn_clearance_m) on the inside: before it cut the inner corner 0.23 m from it, and the
+// classical controller could not turn there (goals_exhausted at 75 %).
+TEST(NarrowPassages, ACorridorWithABendIsPassableWithBothControllers) {
+  for (const double width : {0.50, 0.60}) {
+    const OccupancyGrid world = bend_world(width);
+    expect_far_room_counts(world, {6.5, 5.0});
+    for (const std::string controller : {"classical", "td3"})
+      expect_explored(world, controller, "bent corridor " + std::to_string(width));
+  }
 }
 
 }  // namespace

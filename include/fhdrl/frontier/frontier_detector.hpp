@@ -24,9 +24,10 @@ struct FrontierConfig {
   /// A cluster shorter than min_size_m is kept when it spans a passage: at least this long, nearly
   /// straight (its two ends at least 80 % of its length apart) and with an occupied cell next to
   /// each end. That is the frontier across a corridor narrower than min_size_m, the only way into
-  /// it. 0 (the default) turns the rule off: at 0.45 m it changes 135 of the paper benchmark's 180
-  /// trials, whose tables have not been re-run with it yet.
-  double min_passage_m = 0.0;
+  /// it. The default 0.5 m is the narrowest passage in which the robot can still turn on the spot
+  /// (planner.turn_clearance_m 0.26 m from both walls' cell centres, less a cell), so a frontier
+  /// kept by it is one the robot can drive into and look round from. 0 turns the rule off.
+  double min_passage_m = 0.5;
   /// Throws ParameterError naming the field and value when a field is negative or not finite.
   void validate() const;
 };
