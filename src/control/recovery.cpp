@@ -149,6 +149,11 @@ void EscapeConfig::validate() const {
   require(std::isfinite(search_radius) && search_radius >= step, "EscapeConfig.search_radius", ">= step",
           search_radius);
   require(max_expansions > 0, "EscapeConfig.max_expansions", "> 0", max_expansions);
+  require(std::isfinite(fine_step) && fine_step > 0.0 && fine_step <= search_radius, "EscapeConfig.fine_step",
+          "in (0, search_radius]", fine_step);
+  require(std::isfinite(fine_turn) && fine_turn > 0.0 && fine_turn <= M_PI / 2.0, "EscapeConfig.fine_turn",
+          "in (0, pi/2]", fine_turn);
+  require(fine_max_expansions > 0, "EscapeConfig.fine_max_expansions", "> 0", fine_max_expansions);
   require(std::isfinite(lookahead) && lookahead > 0.0, "EscapeConfig.lookahead", "finite and > 0", lookahead);
   require(std::isfinite(align_tolerance) && align_tolerance > 0.0 && align_tolerance < M_PI,
           "EscapeConfig.align_tolerance", "in (0, pi)", align_tolerance);
@@ -247,26 +252,45 @@ std::vector<EscapeMove> merged(const std::vector<EscapeMove>& moves) {
 
 }  // namespace
 
-Escape::Escape(const EscapeConfig& config) : config_((config.validate(), config)), checker_(config.collision) {}
+Escape::Escape(const EscapeConfig& config)
+    : config_((config.validate(), config)), fine_(config), checker_(config.collision) {
+  fine_.step = config.fine_step;
+  fine_.turn = config.fine_turn;
+  fine_.max_expansions = config.fine_max_expansions;
+}
 
 void Escape::reset() {
   started_ = false;
+  moves_in_use_ = &config_;
+  turn_clear_ = false;
   moves_.clear();
   next_ = 0;
   searches_ = 0;
 }
 
-bool Escape::search(const Costmap& costmap, const Pose2& start) {
-  ++searches_;
+bool Escape::first_search(const Costmap& costmap, const Pose2& start) {
+  for (const bool turn_clear : {false, true}) {
+    if (turn_clear && path_.size() < 2) break;  // without a path the first round aimed for a turn already
+    turn_clear_ = turn_clear;
+    for (const EscapeConfig* moves : {&config_, &fine_}) {
+      moves_in_use_ = moves;
+      if (search(costmap, start, *moves)) return true;
+    }
+  }
+  return false;
+}
+
+bool Escape::search(const Costmap& costmap, const Pose2& start, const EscapeConfig& config) {
   moves_.clear();
   next_ = 0;
-  const EscapeTarget target(path_, start, config_, checker_, costmap);
+  static const Path kNoPath;
+  const EscapeTarget target(turn_clear_ ? kNoPath : path_, start, config, checker_, costmap);
   if (target.reached(start)) return true;
 
   // Poses are told apart by half a step of position and one turn of heading.
-  const double step = config_.step;
+  const double step = config.step;
   const double cell = 0.5 * step;
-  const std::int64_t bins = std::max<std::int64_t>(1, std::llround(2.0 * M_PI / config_.turn));
+  const std::int64_t bins = std::max<std::int64_t>(1, std::llround(2.0 * M_PI / config.turn));
   const auto key = [&](const Pose2& p) {
     const std::int64_t ix = std::llround((p.x - start.x) / cell) + (1 << 20);
     const std::int64_t iy = std::llround((p.y - start.y) / cell) + (1 << 20);
@@ -282,17 +306,17 @@ bool Escape::search(const Costmap& costmap, const Pose2& start) {
   // A*: every move costs one, the target's estimate guides the search towards it.
   using Entry = std::pair<double, int>;  // moves so far plus estimate, node
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
-  const EscapeMove kMoves[] = {{step, 0.0}, {-step, 0.0}, {0.0, config_.turn}, {0.0, -config_.turn}};
+  const EscapeMove kMoves[] = {{step, 0.0}, {-step, 0.0}, {0.0, config.turn}, {0.0, -config.turn}};
   std::vector<Node> nodes{{start, -1, 0, {}}};
   std::unordered_set<std::int64_t> seen{key(start)};
   open.push({target.estimate(start), 0});
-  for (int expanded = 0; !open.empty() && expanded < config_.max_expansions; ++expanded) {
+  for (int expanded = 0; !open.empty() && expanded < config.max_expansions; ++expanded) {
     const int head = open.top().second;
     open.pop();
     const Pose2 from = nodes[head].pose;
     for (const EscapeMove& m : kMoves) {
       const Pose2 to = after(from, m);
-      if ((to.position() - start.position()).norm() > config_.search_radius) continue;
+      if ((to.position() - start.position()).norm() > config.search_radius) continue;
       const std::int64_t k = key(to);
       if (seen.count(k)) continue;
       const bool blocked =
@@ -333,8 +357,8 @@ RecoveryOutput Escape::update(const ControlInput& in) {
   if (!started_) {
     started_ = true;
     start_time_ = in.time;
-    searches_ = 0;
-    if (!search(*in.costmap, in.pose)) {
+    searches_ = 1;
+    if (!first_search(*in.costmap, in.pose)) {
       out.status = RecoveryOutput::Status::Failed;  // no way out within reach
       return out;
     }
@@ -372,7 +396,7 @@ RecoveryOutput Escape::update(const ControlInput& in) {
           : checker_.rotation_collides(*in.costmap, in.pose, sign * remaining);
   if (blocked) {
     // The map changed, or the robot drifted off the searched poses: search again from here.
-    if (searches_ >= config_.max_searches || !search(*in.costmap, in.pose)) {
+    if (searches_ >= config_.max_searches || (++searches_, !search(*in.costmap, in.pose, *moves_in_use_))) {
       out.status = RecoveryOutput::Status::Failed;
       return out;
     }

@@ -273,6 +273,57 @@ TEST(Escape, DoneAtOnceWithoutAPathInTheOpenAndFailsWhenBoxedIn) {
   }
 }
 
+// Where the coarse moves find no way, the fine ones are tried. Here the coarse moves are too big
+// to fit (a quarter turn swings the corners into the walls, a 0.5 m step hits the closed top), so
+// only the fine round (2.5 cm, 0.1 rad) turns the robot 0.4 rad to face up the corridor.
+TEST(Escape, FallsBackToFinerMovesWhereTheCoarseOnesFindNoWay) {
+  const Costmap cm = narrow_corridor(true);
+  const Pose2 start{0.775, 0.4, M_PI / 2 + 0.4};
+  const Path path{{0.775, 0.4}, {0.775, 0.8}};
+  EscapeConfig coarse;
+  coarse.step = 0.5;
+  coarse.turn = M_PI / 2;
+  Escape escape(coarse);
+  escape.set_path(path);
+  bool touched = true;
+  const RunResult r = run_checked(escape, start, cm, &touched);
+  EXPECT_EQ(r.status, RecoveryOutput::Status::Done);
+  EXPECT_FALSE(touched);
+  ASSERT_FALSE(escape.moves().empty());
+  for (const EscapeMove& m : escape.moves()) {
+    const double units = m.angle != 0.0 ? m.angle / coarse.fine_turn : m.distance / coarse.fine_step;
+    EXPECT_NEAR(units, std::round(units), 1e-9) << "a sum of fine moves";
+  }
+  EXPECT_LE(std::abs(wrap_angle(r.pose.yaw - M_PI / 2)), coarse.align_tolerance + 0.03);
+
+  // Without the fine round (one expansion is no search) it fails where it stands.
+  EscapeConfig no_fine = coarse;
+  no_fine.fine_max_expansions = 1;
+  Escape stuck(no_fine);
+  stuck.set_path(path);
+  EXPECT_EQ(run_checked(stuck, start, cm, &touched).status, RecoveryOutput::Status::Failed);
+}
+
+// With a path the search cannot get along within its radius (it runs right, through the corridor's
+// wall, and 0.45 m of progress would take the robot 0.54 m from its start), the escape aims for a
+// pose where the box may turn all the way round instead: up into the open, 0.45 m away.
+TEST(Escape, AimsForATurnWhereNoProgressAlongThePathIsWithinReach) {
+  const Costmap cm = narrow_corridor(false);
+  const Pose2 start{0.775, 0.75, M_PI / 2};
+  EscapeConfig c;
+  c.progress = 0.45;
+  Escape escape(c);
+  escape.set_path(Path{{0.775, 0.75}, {1.5, 0.75}});
+  bool touched = true;
+  const RunResult r = run_checked(escape, start, cm, &touched);
+  EXPECT_EQ(r.status, RecoveryOutput::Status::Done);
+  EXPECT_FALSE(touched);
+  EXPECT_GT(r.pose.y, 1.0);  // out of the corridor
+  CollisionCheckConfig slack;
+  slack.contact_margin = 0.01;
+  EXPECT_FALSE(CollisionChecker(slack).rotation_collides(cm, r.pose, 2.0 * M_PI));
+}
+
 TEST(Escape, FailsWithoutACostmap) {
   Escape escape;
   ControlInput in;  // no costmap: nothing to plan on
@@ -292,6 +343,12 @@ TEST(Escape, RejectsBadConfig) {
   EXPECT_THROW(Escape{c}, ParameterError);
   c = {};
   c.progress = 0.0;
+  EXPECT_THROW(Escape{c}, ParameterError);
+  c = {};
+  c.fine_step = 0.0;
+  EXPECT_THROW(Escape{c}, ParameterError);
+  c = {};
+  c.fine_turn = 4.0;
   EXPECT_THROW(Escape{c}, ParameterError);
 }
 

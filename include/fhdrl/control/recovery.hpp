@@ -128,6 +128,13 @@ struct EscapeConfig {
   double turn = 0.2;              ///< rad, one turn in place of the search
   double search_radius = 0.5;     ///< m from the start that the search may take the robot's centre
   int max_expansions = 5000;      ///< poses the search expands before it gives up
+  /// Where the search above finds no way, it is repeated with these finer moves: a box that entered
+  /// a gap between specks 0.45 m apart askew (willow_full) gets out only with them (with 5 cm and
+  /// 0.2 rad, not even within 1 m and 60 000 expansions). The coarse search comes first because its
+  /// moves are fewer and longer, and it is what has been driving the robots out everywhere else.
+  double fine_step = 0.025;       ///< m
+  double fine_turn = 0.1;         ///< rad
+  int fine_max_expansions = 40000;
   double progress = 0.25;         ///< m further along the path that the escape must get the robot
   double lookahead = 0.5;         ///< m along the path beyond the robot to the point it must face
   double align_tolerance = 0.35;  ///< rad of heading error that counts as facing that point
@@ -156,9 +163,12 @@ struct EscapeMove {
 /// footprint checks) for the fewest short moves, straight steps forward or back and turns either
 /// way within search_radius, to a pose `progress` metres further along the path that faces the
 /// point `lookahead` metres beyond it (within align_tolerance), or without a path, to a pose
-/// from which the box may turn all the way round; then drives them slowly. A move found blocked on
-/// the way starts a new search from where the robot is. Done at once when the start already
-/// qualifies; Failed when no such pose is found.
+/// from which the box may turn all the way round; then drives them slowly. Where no such pose is
+/// found, the search is repeated with finer moves (fine_step, fine_turn), and where that fails too
+/// and there is a path, both are tried once more for a pose from which the box may turn all the way
+/// round. A move found blocked on the way starts a new search from where the robot is, with the
+/// moves and the kind of pose that found the way. Done at once when the start already qualifies;
+/// Failed when no such pose is found.
 class Escape final : public RecoveryBehavior {
  public:
   /// Throws ParameterError if the config is invalid.
@@ -171,10 +181,18 @@ class Escape final : public RecoveryBehavior {
   const std::vector<EscapeMove>& moves() const { return moves_; }
 
  private:
-  bool search(const Costmap& costmap, const Pose2& start);
+  /// One search with the moves of `moves` (config_ or fine_), for progress along path_ or, with
+  /// turn_clear_, for a pose where a whole turn is clear.
+  bool search(const Costmap& costmap, const Pose2& start, const EscapeConfig& moves);
+  /// The first search: coarse, then fine; for the path, then for a turn. Leaves moves_in_use_ and
+  /// turn_clear_ at what found the way.
+  bool first_search(const Costmap& costmap, const Pose2& start);
   void begin_move(const Pose2& pose);
 
   EscapeConfig config_;
+  EscapeConfig fine_;  ///< config_ with the fine moves
+  const EscapeConfig* moves_in_use_ = &config_;
+  bool turn_clear_ = false;
   CollisionChecker checker_;
   Path path_;
   std::vector<EscapeMove> moves_;
