@@ -1,7 +1,7 @@
 // Issue 15 §3: any gap the robot's footprint fits through with 5 cm to spare on each side must be
 // passable, with both controllers. The waffle_pi's box is 0.306 m wide, so a 0.41 m gap has 5 cm a
-// side; the family here is doors of 0.50, 0.55 and 0.60 m in a wall between two rooms, and a 0.60 m
-// corridor with a right-angle bend.
+// side; the family here is doors of 0.50, 0.55 and 0.60 m in a wall between two rooms, and
+// corridors of 0.50 and 0.60 m with a right-angle bend.
 #include <fhdrl/exploration/controller_factory.hpp>
 #include <fhdrl/exploration/explorable_area.hpp>
 #include <fhdrl/exploration/trial.hpp>
