@@ -261,7 +261,7 @@ Escape::Escape(const EscapeConfig& config)
 
 void Escape::reset() {
   started_ = false;
-  moves_in_use_ = &config_;
+  fine_moves_ = false;
   turn_clear_ = false;
   moves_.clear();
   next_ = 0;
@@ -272,9 +272,9 @@ bool Escape::first_search(const Costmap& costmap, const Pose2& start) {
   for (const bool turn_clear : {false, true}) {
     if (turn_clear && path_.size() < 2) break;  // without a path the first round aimed for a turn already
     turn_clear_ = turn_clear;
-    for (const EscapeConfig* moves : {&config_, &fine_}) {
-      moves_in_use_ = moves;
-      if (search(costmap, start, *moves)) return true;
+    for (const bool fine : {false, true}) {
+      fine_moves_ = fine;
+      if (search(costmap, start, fine ? fine_ : config_)) return true;
     }
   }
   return false;
@@ -396,7 +396,12 @@ RecoveryOutput Escape::update(const ControlInput& in) {
           : checker_.rotation_collides(*in.costmap, in.pose, sign * remaining);
   if (blocked) {
     // The map changed, or the robot drifted off the searched poses: search again from here.
-    if (searches_ >= config_.max_searches || (++searches_, !search(*in.costmap, in.pose, *moves_in_use_))) {
+    if (searches_ >= config_.max_searches) {
+      out.status = RecoveryOutput::Status::Failed;
+      return out;
+    }
+    ++searches_;
+    if (!search(*in.costmap, in.pose, fine_moves_ ? fine_ : config_)) {
       out.status = RecoveryOutput::Status::Failed;
       return out;
     }

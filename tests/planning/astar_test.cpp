@@ -334,23 +334,21 @@ TEST(AStar, ConfigValidationNamesField) {
   cfg = {};
   cfg.unknown_cost = 300.0;
   EXPECT_THROW(cfg.validate(), ParameterError);
+  const auto expect_refused = [](const PlannerConfig& bad, const std::string& field) {
+    try {
+      bad.validate();
+      FAIL() << field;
+    } catch (const ParameterError& e) {
+      EXPECT_EQ(e.field(), field);
+    }
+  };
   for (const double bad : {-0.1, std::nan("")}) {
     cfg = {};
     cfg.turn_clearance_m = bad;
-    try {
-      cfg.validate();
-      FAIL();
-    } catch (const ParameterError& e) {
-      EXPECT_EQ(e.field(), "PlannerConfig.turn_clearance_m");
-    }
+    expect_refused(cfg, "PlannerConfig.turn_clearance_m");
     cfg = {};
     cfg.turn_band_weight = bad;
-    try {
-      cfg.validate();
-      FAIL();
-    } catch (const ParameterError& e) {
-      EXPECT_EQ(e.field(), "PlannerConfig.turn_band_weight");
-    }
+    expect_refused(cfg, "PlannerConfig.turn_band_weight");
   }
 }
 

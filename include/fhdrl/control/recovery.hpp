@@ -184,14 +184,14 @@ class Escape final : public RecoveryBehavior {
   /// One search with the moves of `moves` (config_ or fine_), for progress along path_ or, with
   /// turn_clear_, for a pose where a whole turn is clear.
   bool search(const Costmap& costmap, const Pose2& start, const EscapeConfig& moves);
-  /// The first search: coarse, then fine; for the path, then for a turn. Leaves moves_in_use_ and
+  /// The first search: coarse, then fine; for the path, then for a turn. Leaves fine_moves_ and
   /// turn_clear_ at what found the way.
   bool first_search(const Costmap& costmap, const Pose2& start);
   void begin_move(const Pose2& pose);
 
   EscapeConfig config_;
-  EscapeConfig fine_;  ///< config_ with the fine moves
-  const EscapeConfig* moves_in_use_ = &config_;
+  EscapeConfig fine_;        ///< config_ with the fine moves
+  bool fine_moves_ = false;  ///< the search that found the way used fine_
   bool turn_clear_ = false;
   CollisionChecker checker_;
   Path path_;
