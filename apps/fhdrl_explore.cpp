@@ -132,7 +132,9 @@ void add_options(CLI::App& app, Options& o) {
                  "T,R: turn odometry noise on (odometry.translation_stddev m/sqrt(m), rotation_stddev "
                  "rad/sqrt(rad)); without --localization-error the robot then dead-reckons on it");
   app.add_option("--mapper", o.mapper, "mapping backend: logodds or octomap [default logodds]");
-  app.add_option("--out", o.out_dir, "directory for summary.json, timeline.csv, trajectory.png");
+  app.add_option("--out", o.out_dir,
+                 "directory for summary.json, timeline.csv, trajectory.png and the robot's own map (map.yaml + "
+                 "map.pgm, as map_saver writes it)");
   app.add_option("--video", o.video_path, "write the run as a video (.mp4 or .avi)");
 }
 
@@ -216,10 +218,12 @@ int explore(Options o) {
   if (out) {
     fhdrl::write_trial_report(out->path(), result, info);
     fhdrl::write_png(fhdrl::render_trajectory(figure_of(trial, false)), out->file("trajectory.png"));
+    fhdrl::save_map(trial.explored(), out->file("map.yaml"));  // the robot's own map, as map_saver writes it
     out->commit();
   }
   std::cout << fhdrl::summary_json(result, info);
-  if (!o.out_dir.empty()) std::cerr << "outputs in " << o.out_dir << "/ (summary.json, timeline.csv, trajectory.png)\n";
+  if (!o.out_dir.empty())
+    std::cerr << "outputs in " << o.out_dir << "/ (summary.json, timeline.csv, trajectory.png, map.yaml + map.pgm)\n";
   return result.completed ? fhdrl::app::kExitOk : fhdrl::app::kExitTrialsFailed;
 }
 

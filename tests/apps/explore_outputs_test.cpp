@@ -1,6 +1,7 @@
 // fhdrl_explore's outputs appear as a set: --out and a --video inside or beside it show up only when
 // the trial has ended, so a killed or failed run leaves nothing at the requested paths.
 #include <fhdrl/io/atomic_file.hpp>
+#include <fhdrl/io/map_io.hpp>
 
 #include "apps/app_runner.hpp"
 
@@ -39,7 +40,26 @@ TEST(ExploreOutputs, AFinishedRunWritesTheSetAndNoTemporaries) {
                            " --video " + out + "/run.mp4",
       false);
   ASSERT_TRUE(run.status == 0 || run.status == 2) << run.output;  // it ran (2: not completed)
-  EXPECT_EQ(names(out), (std::vector<std::string>{"run.mp4", "summary.json", "timeline.csv", "trajectory.png"}));
+  EXPECT_EQ(names(out), (std::vector<std::string>{"map.pgm", "map.yaml", "run.mp4", "summary.json", "timeline.csv",
+                                                  "trajectory.png"}));
+  // The robot's own map, as map_saver writes it: it loads back on the ground truth's geometry,
+  // with free, occupied and unknown cells (the walls' insides were never seen).
+  const LoadedMap built = load_map(out + "/map.yaml");
+  const LoadedMap truth = load_map(shipped("scenario1.yaml"));
+  EXPECT_EQ(built.grid.geometry.width, truth.grid.geometry.width);
+  EXPECT_EQ(built.grid.geometry.height, truth.grid.geometry.height);
+  EXPECT_DOUBLE_EQ(built.grid.geometry.resolution, truth.grid.geometry.resolution);
+  EXPECT_EQ(built.grid.geometry.origin, truth.grid.geometry.origin);
+  int free = 0, occupied = 0, unknown = 0;
+  for (std::size_t i = 0; i < built.grid.data.size(); ++i) {
+    const CellState s = built.grid.state(built.grid.geometry.cell(i));
+    free += s == CellState::Free;
+    occupied += s == CellState::Occupied;
+    unknown += s == CellState::Unknown;
+  }
+  EXPECT_GT(free, 0);
+  EXPECT_GT(occupied, 0);
+  EXPECT_GT(unknown, 0);
   EXPECT_EQ(names(dir), (std::vector<std::string>{"a"}));
   EXPECT_EQ(names(dir / "a"), (std::vector<std::string>{"run"}));
   EXPECT_NE(read_file(out + "/run.mp4").find("moov"), std::string::npos) << "a finished mp4";
