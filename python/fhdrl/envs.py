@@ -108,8 +108,14 @@ class ExploreEnv(gym.Env):
         if self.candidates < 1:
             raise parameter_error("candidates", f"must be >= 1, got {candidates}")
         self.cost_per_metre = float(cost_per_metre)
-        self.observation_space = spaces.Box(0.0, np.inf, shape=(self.candidates, _core.EXPLORE_FEATURES),
-                                            dtype=np.float32)
+        # Finite bounds from the map: no path on the grid is longer than every cell crossed
+        # diagonally, no gain larger than the map, no frontier longer than its cells; D and O are in [0, 1].
+        g = self.ground_truth.geometry
+        cells, res = float(g.width) * float(g.height), float(g.resolution)
+        row_high = np.array([1.0, cells * res * np.sqrt(2.0), cells * res * res, 1.0, 1.0, cells * res],
+                            dtype=np.float32)
+        self.observation_space = spaces.Box(np.zeros((self.candidates, _core.EXPLORE_FEATURES), dtype=np.float32),
+                                            np.tile(row_high, (self.candidates, 1)), dtype=np.float32)
         self.action_space = spaces.Discrete(self.candidates)
         self._session: Optional[_core.ExploreSession] = None
         self._stream: Optional[int] = None

@@ -32,6 +32,18 @@ def test_local_nav_passes_the_env_checker():
 def test_explore_passes_the_env_checker(scenario1):
     env = gym.make("fhdrl/Explore-v0", map=scenario1)
     check_env(env.unwrapped, skip_render_check=True)
+    # Bounded from the map (scenario I: 140 x 110 cells at 0.05 m), so the checker has nothing to warn about.
+    space = env.observation_space
+    assert np.all(np.isfinite(space.high))
+    cells = 140 * 110
+    assert space.high[0].tolist() == pytest.approx([1.0, cells * 0.05 * np.sqrt(2.0), cells * 0.0025, 1.0, 1.0,
+                                                    cells * 0.05], rel=1e-6)
+    obs, _ = env.reset(seed=3)
+    for _ in range(5):
+        assert space.contains(obs)
+        obs, _, terminated, truncated, _ = env.step(env.action_space.sample())
+        if terminated or truncated:
+            break
 
 
 def test_local_nav_is_seeded_like_fhdrl_train():
