@@ -231,8 +231,11 @@ loop:
   return_to_start: false       # drive back to the start pose after exploring (--return-home)
   stopping_guard: true         # brake where a command's stop (accel-limited coast) would touch a lethal cell
   escape: true                 # when back-up and spin leave the robot where it was: short moves, planned on the costmap, further along the path
+  make_room: true              # where something moves: standing with a tracked blob against it, drive straight away
+  make_room_gap_m: 0.08        # m between the blob and the robot's disc (dynamic_shield.robot_radius) that is enough room
+  make_room_speed: 0.12        # m/s of that move
   moving_obstacle_delay_s: 10.0  # s before a goal blocked by something moving is a candidate again (delayed, not struck)
-  moving_obstacle_patience_s: 300.0  # s a run of delays of one goal may last; later give-ups are struck
+  moving_obstacle_patience_s: 300.0  # s a run of delays of one goal may last; later give-ups are struck (not while a track seen moving blocks it)
   moving_obstacle_wait_s: 30.0 # s the run waits before ending while only marks of something moving block a frontier
   timeline_period_s: 1.0       # s between timeline rows
   trajectory_spacing_m: 0.05   # m between trajectory points

@@ -6,7 +6,8 @@
 #
 # Environment: BUILD_DIR (default build), OUT (default out/moving_obstacles), SEEDS (10), JOBS
 # (nproc), METHODS (nf,nf-td3), SHARED_MAPS (default ../shared/maps; the real maps are skipped when
-# it is absent), TIME_LIMIT (simulated seconds per trial, default 3600).
+# it is absent), TIME_LIMIT (simulated seconds per trial; default: fhdrl_bench's own, max(10800 s,
+# 20 s per explorable m²), the limit a user's run gets).
 set -euo pipefail
 ROOT=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 BUILD_DIR=${BUILD_DIR:-$ROOT/build}
@@ -15,7 +16,7 @@ SEEDS=${SEEDS:-10}
 JOBS=${JOBS:-$(nproc)}
 METHODS=${METHODS:-nf,nf-td3}
 SHARED_MAPS=${SHARED_MAPS:-$ROOT/../shared/maps}
-TIME_LIMIT=${TIME_LIMIT:-3600}
+TIME_LIMIT=${TIME_LIMIT:-}
 cd "$ROOT"
 maps=data/maps/scenario1.yaml,data/maps/scenario2.yaml,data/maps/scenario3.yaml
 if [[ -d "$SHARED_MAPS" ]]; then
@@ -26,7 +27,7 @@ fi
 start=$(date +%s)
 set +e
 "$BUILD_DIR/fhdrl_bench" --maps "$maps" --methods "$METHODS" --seeds "$SEEDS" --jobs "$JOBS" \
-  --config docs/results/moving_obstacles/acceptance.yaml --time-limit "$TIME_LIMIT" --no-figures --out "$OUT"
+  --config docs/results/moving_obstacles/acceptance.yaml ${TIME_LIMIT:+--time-limit "$TIME_LIMIT"} --no-figures --out "$OUT"
 rc=$?
 set -e
 printf 'wall time: %ds on %s jobs\n' $(( $(date +%s) - start )) "$JOBS"

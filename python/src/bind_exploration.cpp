@@ -116,7 +116,10 @@ void bind_result(nb::module_& m) {
               "Control periods in which the loop's dynamic_shield replaced the command.")
       .def_ro("stopping_guard_interventions", &TrialResult::stopping_guard_interventions,
               "Control periods in which the loop braked because the command's stop would touch a lethal cell "
-              "(loop.stopping_guard).");
+              "(loop.stopping_guard).")
+      .def_ro("make_room_moves", &TrialResult::make_room_moves,
+              "Control periods in which the robot drove straight away from a tracked blob within "
+              "loop.make_room_gap_m of it (loop.make_room).");
 }
 
 std::string trial_summary(const ExplorationTrial& trial, const std::string& map, std::uint64_t seed, const Pose2& start,

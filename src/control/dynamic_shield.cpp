@@ -41,6 +41,26 @@ CommandLimits command_limits(const PolicyObservationConfig& observation) {
   return {observation.max_v, observation.max_reverse_v, observation.max_omega};
 }
 
+std::vector<Twist> room_making_commands(const Pose2& pose, const std::vector<TrackedObstacle>& tracks,
+                                        double robot_radius, double gap, double speed) {
+  const TrackedObstacle* nearest = nullptr;
+  double nearest_gap = gap;
+  for (const TrackedObstacle& o : tracks) {
+    if (o.missed > 0) continue;  // not in the last scan
+    const double g = (o.position - pose.position()).norm() - robot_radius - o.radius;
+    if (g < nearest_gap) {
+      nearest_gap = g;
+      nearest = &o;
+    }
+  }
+  if (nearest == nullptr) return {};
+  constexpr double kBesideM = 0.05;
+  const double ahead = Vec2(std::cos(pose.yaw), std::sin(pose.yaw)).dot(nearest->position - pose.position());
+  const Twist away{ahead > 0.0 ? -speed : speed, 0.0};
+  if (std::abs(ahead) >= kBesideM) return {away};
+  return {away, Twist{-away.v, 0.0}};
+}
+
 DynamicShield::DynamicShield(const DynamicShieldConfig& config, const CommandLimits& limits)
     : config_(validated(config)), limits_(limits), tracker_(config_.tracker) {
   require(std::isfinite(limits.max_v) && limits.max_v > 0.0, "command_limits.max_v", "> 0 m/s", limits.max_v);

@@ -32,6 +32,10 @@ void LoopConfig::validate() const {
   positive(progress_timeout_s, "loop.progress_timeout_s");
   require(max_recoveries >= 0, "loop.max_recoveries", ">= 0", max_recoveries);
   non_negative(termination_confirm_s, "loop.termination_confirm_s");
+  require(std::isfinite(make_room_gap_m) && make_room_gap_m >= 0.0 && make_room_gap_m <= 1.0, "loop.make_room_gap_m",
+          "in [0, 1] metres", make_room_gap_m);
+  require(std::isfinite(make_room_speed) && make_room_speed > 0.0 && make_room_speed <= 1.0, "loop.make_room_speed",
+          "in (0, 1] m/s", make_room_speed);
   require(std::isfinite(moving_obstacle_delay_s) && moving_obstacle_delay_s >= 0.0 && moving_obstacle_delay_s <= 3600.0,
           "loop.moving_obstacle_delay_s", "in [0, 3600] seconds", moving_obstacle_delay_s);
   require(std::isfinite(moving_obstacle_patience_s) && moving_obstacle_patience_s >= 0.0 &&
@@ -311,6 +315,9 @@ void add_loop_fields(FieldTable& t, LoopConfig& l) {
   t.add("loop", "return_to_start", l.return_to_start);
   t.add("loop", "stopping_guard", l.stopping_guard);
   t.add("loop", "escape", l.escape);
+  t.add("loop", "make_room", l.make_room);
+  t.add("loop", "make_room_gap_m", l.make_room_gap_m);
+  t.add("loop", "make_room_speed", l.make_room_speed);
   t.add("loop", "moving_obstacle_delay_s", l.moving_obstacle_delay_s);
   t.add("loop", "moving_obstacle_patience_s", l.moving_obstacle_patience_s);
   t.add("loop", "moving_obstacle_wait_s", l.moving_obstacle_wait_s);

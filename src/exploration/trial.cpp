@@ -185,11 +185,14 @@ struct ExplorationTrial::Impl {
     return (f.centroid - b.point).squaredNorm() < r2 || (f.goal && (*f.goal - b.point).squaredNorm() < r2);
   }
 
-  bool blacklisted(const Frontier& f) const {
+  // The first entry in force that hides `f`, or null.
+  const BlacklistEntry* active_entry(const Frontier& f) const {
     for (const BlacklistEntry& b : blacklist)
-      if (b.active && near(b, f)) return true;
-    return false;
+      if (b.active && near(b, f)) return &b;
+    return nullptr;
   }
+
+  bool blacklisted(const Frontier& f) const { return active_entry(f) != nullptr; }
 
   // Delayed goals whose time has come are candidates again; true while some delay still runs.
   bool release_delayed(double t) {
@@ -280,8 +283,7 @@ struct ExplorationTrial::Impl {
     result.distance_m = sim.distance_travelled();
     result.exploration_rate = area.tracked_rate();
     result.map_accuracy = map_accuracy(mapper->grid(), truth);
-    const bool no_reachable_left = reason == EndReason::NoFrontiers || reason == EndReason::UnreachableFrontiers;
-    result.completed = no_reachable_left && result.exploration_rate >= config.loop.completion_min_rate;
+    result.completed = explored_as_far_as_it_can(reason) && result.exploration_rate >= config.loop.completion_min_rate;
     record_remaining_frontiers();
     result.missed_patches = area.missed_patches(mapper->grid());
     result.end_explanation = explain_end();
@@ -330,9 +332,8 @@ struct ExplorationTrial::Impl {
     out.clear();
     for (const Frontier& f : frontiers) {
       FrontierFate fate = f.reachable() ? FrontierFate::NotChosen : FrontierFate::NoPath;
-      for (const BlacklistEntry& b : blacklist)
-        if (b.active && near(b, f))
-          fate = b.delayed_until > -kInf ? FrontierFate::DelayedByMovingObstacle : b.reason;
+      if (const BlacklistEntry* b = active_entry(f))
+        fate = b->delayed_until > -kInf ? FrontierFate::DelayedByMovingObstacle : b->reason;
       out.push_back({f.centroid, f.goal, f.length_m, static_cast<int>(f.cells.size()), fate});
     }
     if (config.sim.obstacles.count > 0) mark_blocked_by_moving_obstacles(out);
@@ -393,6 +394,9 @@ struct ExplorationTrial::Impl {
       case EndReason::UnreachableFrontiers:
         os << candidates_left << " frontier(s) were left and none had a path on the robot's costmap";
         break;
+      case EndReason::UnobservableFrontiers:
+        os << candidates_left << " frontier(s) were left; each one with a path was reached and stayed (unobservable)";
+        break;
       case EndReason::GoalsExhausted:
         os << candidates_left << " frontier(s) were left; " << given_up
            << " had been given up on (stalled, no path or unobservable), " << no_path << " had no path";
@@ -411,7 +415,7 @@ struct ExplorationTrial::Impl {
          << " m2 marked occupied, in " << result.missed_patches.size() << " patch(es); the largest, "
          << largest.area_m2 << " m2, around (" << largest.centroid.x() << ", " << largest.centroid.y() << "))";
     }
-    if (result.end_reason == EndReason::NoFrontiers || result.end_reason == EndReason::UnreachableFrontiers)
+    if (explored_as_far_as_it_can(result.end_reason))
       os << (result.completed ? ", at least " : ", below ") << config.loop.completion_min_rate
          << " %, so the run " << (result.completed ? "is" : "is not") << " completed";
     else
@@ -448,18 +452,34 @@ struct ExplorationTrial::Impl {
     return true;
   }
 
-  // No selectable frontier is left: why (see EndReason)?
+  // No selectable frontier is left: why (see EndReason)? A frontier with a path whose last give-up
+  // was "reached, yet it stayed" has been looked at from its goal: nothing is left to do there.
   EndReason why_no_frontier() const {
-    bool reachable_left = false;
-    for (const Frontier& f : frontiers) reachable_left = reachable_left || f.reachable();
-    if (reachable_left) return EndReason::GoalsExhausted;
+    bool reachable_left = false, unresolved_left = false;
+    for (const Frontier& f : frontiers) {
+      if (!f.reachable()) continue;
+      reachable_left = true;
+      const BlacklistEntry* entry = active_entry(f);
+      unresolved_left = unresolved_left || entry == nullptr || entry->reason != FrontierFate::GivenUpUnobservable;
+    }
+    if (unresolved_left) return EndReason::GoalsExhausted;
+    if (reachable_left) return EndReason::UnobservableFrontiers;
     return frontiers.empty() ? EndReason::NoFrontiers : EndReason::UnreachableFrontiers;
+  }
+
+  static bool explored_as_far_as_it_can(EndReason reason) {
+    return reason == EndReason::NoFrontiers || reason == EndReason::UnreachableFrontiers ||
+           reason == EndReason::UnobservableFrontiers;
   }
 
   // The map with the cells that may hold something moving (MovedObstacleEraser::
   // possibly_moving_cells) cleared, and its costmap; false when no such cell is on the map.
   bool without_moving_marks(OccupancyGrid& cleared, Costmap& what_if) {
-    const std::vector<std::size_t> marks = eraser.possibly_moving_cells(mapper->grid(), sim.time());
+    return without_marks(eraser.possibly_moving_cells(mapper->grid(), sim.time()), cleared, what_if);
+  }
+
+  // The same with `marks` (row-major cells) cleared; false when there are none.
+  bool without_marks(const std::vector<std::size_t>& marks, OccupancyGrid& cleared, Costmap& what_if) {
     if (marks.empty()) return false;
     refresh_costmap();
     cleared = mapper->grid();
@@ -497,9 +517,21 @@ struct ExplorationTrial::Impl {
         if ((map.geometry.center(map.geometry.cell(i)) - robot).norm() < kNearM) return true;
       return false;
     }
+    return way_open_without(eraser.possibly_moving_cells(mapper->grid(), sim.time()), point);
+  }
+
+  // Whether the way to `point` is open but for the marks of tracks seen moving (not merely cells
+  // that turned occupied recently): something that moves is in the way now, however long it has
+  // been there (an obstacle pacing across the one corridor to the goal), so patience does not run out.
+  bool blocked_by_a_moving_track(FrontierFate reason, const Vec2& point) {
+    return reason == FrontierFate::GivenUpNoPath && way_open_without(eraser.moving_mark_cells(mapper->grid()), point);
+  }
+
+  // Whether the planner finds a way to `point` once `marks` (row-major cells; none: false) are cleared.
+  bool way_open_without(const std::vector<std::size_t>& marks, const Vec2& point) {
     OccupancyGrid cleared;
     Costmap what_if;
-    if (!without_moving_marks(cleared, what_if)) return false;
+    if (!without_marks(marks, cleared, what_if)) return false;
     planner.plan(what_if, sim.estimated_pose().position(), point, what_if_plan);
     return what_if_plan.ok();
   }
@@ -522,7 +554,11 @@ struct ExplorationTrial::Impl {
     const bool new_run = t - std::max(entry->delayed_until, entry->last_delay_end) > 2.0 * config.loop.moving_obstacle_delay_s;
     if (new_run) entry->first_delay = -kInf;
     const bool patient = entry->first_delay == -kInf || t - entry->first_delay < config.loop.moving_obstacle_patience_s;
-    const bool delay = patient && blocked_by_something_moving(reason, goal->point);
+    // Within the patience anything that may be moving excuses the give-up; past it, only a track
+    // seen moving. (The tracks' marks are a subset of what may be moving, so within the patience
+    // the second test could add nothing: a way open with fewer cells cleared is open with more.)
+    const bool delay = patient ? blocked_by_something_moving(reason, goal->point)
+                               : blocked_by_a_moving_track(reason, goal->point);
     result.give_ups.push_back({t, goal->point, sim.pose().position(), reason, delay});
     entry->active = true;
     entry->reason = reason;
@@ -678,7 +714,24 @@ struct ExplorationTrial::Impl {
     choose_command(t);
     if (done) return;
     shield_command();
+    make_room();
     guard_stopping();
+  }
+
+  // A robot that stands (or turns on the spot) with a tracked blob right against it drives straight
+  // away from it, where the costmap allows, until there is loop.make_room_gap_m of room: an
+  // obstacle that bounces between it and a wall otherwise touches it every half second.
+  void make_room() {
+    constexpr double kStandingV = 0.05;
+    if (!config.loop.make_room || !eraser.saw_motion() || std::abs(command.v) > kStandingV) return;
+    const Pose2 pose = sim.estimated_pose();
+    for (const Twist& away : room_making_commands(pose, shield.tracker().tracks(), shield.config().robot_radius,
+                                                  config.loop.make_room_gap_m, config.loop.make_room_speed)) {
+      if (!sweeps_clear(pose, away)) continue;
+      command = away;
+      ++result.make_room_moves;
+      return;
+    }
   }
 
   // The robot cannot stop at once: turning at 1.5 rad/s it coasts 0.35 rad after a stop command,
@@ -702,14 +755,20 @@ struct ExplorationTrial::Impl {
     const Twist dodge = shield.filter(command, pose);
     if (!shield.intervened()) return;
     // The shield sees walls only as lidar points around a disc: its command must also pass the
-    // costmap check every other command passes (1 s ahead, at most 0.3 m), or the robot stops.
-    constexpr double kCheckS = 1.0, kCheckM = 0.3;
-    if (!static_check.trajectory_collides(costmap, pose, dodge, kCheckS, kCheckM)) {
+    // costmap check every other command passes, or the robot stops.
+    if (sweeps_clear(pose, dodge)) {
       command = dodge;
       ++result.shield_interventions;
-    } else if (static_check.trajectory_collides(costmap, pose, command, kCheckS, kCheckM)) {
+    } else if (!sweeps_clear(pose, command)) {
       command = {};
     }
+  }
+
+  // The costmap check of a command the loop itself puts in (the shield's dodge, making room): held
+  // from `pose` for 1 s, at most 0.3 m, the box meets no lethal cell.
+  bool sweeps_clear(const Pose2& pose, const Twist& c) const {
+    constexpr double kCheckS = 1.0, kCheckM = 0.3;
+    return !static_check.trajectory_collides(costmap, pose, c, kCheckS, kCheckM);
   }
 
   void choose_command(double t) {
@@ -849,6 +908,7 @@ const char* to_string(EndReason reason) {
     case EndReason::NoFrontiers: return "no_frontiers";
     case EndReason::UnreachableFrontiers: return "unreachable_frontiers";
     case EndReason::GoalsExhausted: return "goals_exhausted";
+    case EndReason::UnobservableFrontiers: return "unobservable_frontiers";
     case EndReason::TimeLimit: return "time_limit";
     case EndReason::Running: break;
   }

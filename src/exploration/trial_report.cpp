@@ -60,7 +60,8 @@ nlohmann::ordered_json why_it_ended(const TrialResult& r) {
                               {"largest", largest}};
   why["moving_obstacles"] = {{"marks_taken_back", r.moving_marks_taken_back},
                              {"waited_s", r.moving_obstacle_wait_s},
-                             {"shield_interventions", r.shield_interventions}};
+                             {"shield_interventions", r.shield_interventions},
+                             {"make_room_moves", r.make_room_moves}};
   // Control periods the loop braked because the command's stop would have touched a wall.
   why["stopping_guard_interventions"] = r.stopping_guard_interventions;
   return why;

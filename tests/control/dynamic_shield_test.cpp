@@ -319,6 +319,49 @@ TEST(DynamicShield, MayBackAwayBeyondThePolicysLimits) {
   EXPECT_GE(backed.v, -0.26 - 1e-12);
 }
 
+TEST(RoomMaking, DrivesStraightAwayFromTheNearestBlobWithinTheGap) {
+  // Robot at (1, 2) facing +y (yaw pi/2), disc 0.21 m, gap 0.08 m, speed 0.12 m/s.
+  const Pose2 pose{1.0, 2.0, M_PI / 2.0};
+  struct Blob {
+    Vec2 position;
+    double radius;
+    int missed = 0;
+  };
+  const auto commands = [&](const std::vector<Blob>& blobs) {
+    std::vector<TrackedObstacle> tracks(blobs.size());
+    for (std::size_t i = 0; i < blobs.size(); ++i) {
+      tracks[i].position = blobs[i].position;
+      tracks[i].radius = blobs[i].radius;
+      tracks[i].missed = blobs[i].missed;
+    }
+    return room_making_commands(pose, tracks, 0.21, 0.08, 0.12);
+  };
+  const auto track = [](Vec2 position, double radius, int missed = 0) { return Blob{position, radius, missed}; };
+  // A 0.15 m blob 0.40 m ahead: 0.40 - 0.21 - 0.15 = 0.04 m of room, less than 0.08: back away.
+  std::vector<Twist> c = commands({track({1.0, 2.40}, 0.15)});
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_DOUBLE_EQ(c[0].v, -0.12);
+  EXPECT_DOUBLE_EQ(c[0].omega, 0.0);
+  // Behind (0.40 m along -y): forward.
+  c = commands({track({1.0, 1.60}, 0.15)});
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_DOUBLE_EQ(c[0].v, 0.12);
+  // 0.45 m ahead leaves 0.09 m, more than the gap: nothing to do; nor for a blob not in the last scan.
+  EXPECT_TRUE(commands({track({1.0, 2.45}, 0.15)}).empty());
+  EXPECT_TRUE(commands({track({1.0, 2.40}, 0.15, 1)}).empty());
+  EXPECT_TRUE(commands({}).empty());
+  // Beside the robot (0.03 m ahead of its centre line, 0.40 m to its left): either way opens room,
+  // the way away from it first (ahead > 0: backwards).
+  c = commands({track({0.60, 2.03}, 0.15)});
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_DOUBLE_EQ(c[0].v, -0.12);
+  EXPECT_DOUBLE_EQ(c[1].v, 0.12);
+  // The nearest blob decides: one 0.02 m from the disc behind, another 0.06 m ahead: forward.
+  c = commands({track({1.0, 2.42}, 0.15), track({1.0, 1.62}, 0.15)});
+  ASSERT_EQ(c.size(), 1u);
+  EXPECT_DOUBLE_EQ(c[0].v, 0.12) << "0.42 - 0.36 = 0.06 ahead, 0.38 - 0.36 = 0.02 behind";
+}
+
 // Constructing with the changed config (or limits) throws ParameterError naming `field`.
 void expect_rejected(const std::function<void(DynamicShieldConfig&, CommandLimits&)>& change,
                      const std::string& field) {

@@ -139,6 +139,8 @@ TEST(ExplorationConfig, HostileValuesAreRefusedNamingFileAndField) {
       {"loop:\n  control_hz: 1e-9\n", "loop.control_hz"},
       {"controller:\n  goal_tolerance: 1e308\n", "controller.goal_tolerance"},
       {"robot:\n  width: 1e308\n", "robot.width"},
+      {"loop:\n  make_room_speed: 0\n", "loop.make_room_speed"},
+      {"loop:\n  make_room_gap_m: .nan\n", "loop.make_room_gap_m"},
       {"? [a, b]\n: 1\n", "keys must be plain names"},
       {"heuristic:\n  ? [alpha]\n  : 1\n", "keys must be plain names"},
   };

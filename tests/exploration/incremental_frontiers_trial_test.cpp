@@ -5,22 +5,16 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <string>
+
+#include "test_paths.hpp"
 
 namespace fhdrl {
 namespace {
 
-std::string data_dir() {
-  const char* d = std::getenv("FHDRL_DATA_DIR");
-  return d ? d : "data";
-}
-
-std::string shared_maps() {
-  const char* d = std::getenv("FHDRL_SHARED_MAPS");
-  return d ? d : "";
-}
+using test::data_dir;
+using test::shared_maps;
 
 // The bounding box of the cells whose value differs between two grids of one geometry.
 CellRect changed_cells(const OccupancyGrid& before, const OccupancyGrid& after) {

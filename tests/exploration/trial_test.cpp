@@ -13,16 +13,13 @@
 #include <string>
 
 #include "exploration/world_builder.hpp"
+#include "test_paths.hpp"
 
 namespace fhdrl {
 namespace {
 
+using test::data_dir;
 using test::make_world;
-
-std::string data_dir() {
-  const char* d = std::getenv("FHDRL_DATA_DIR");
-  return d ? d : "data";
-}
 
 ExplorationConfig fast_config() {
   ExplorationConfig c;
@@ -504,7 +501,7 @@ TEST(FailureModes, PreemptionNeverTradesTwoGoalsForever) {
   // The authors' as-coded score follows the Euclidean distance to a frontier's nearest cell; in
   // scenario II it once made two frontiers win in turn every 18 s for hours. A goal given up for a
   // better one may not come back by preemption within loop.preemption_tabu_s.
-  const LoadedMap map = load_map(std::string(std::getenv("FHDRL_DATA_DIR")) + "/maps/scenario2.yaml");
+  const LoadedMap map = load_map(data_dir() + "/maps/scenario2.yaml");
   ExplorationConfig config;
   config.selector = "fh-as-coded";
   config.loop.time_limit_s = 2400.0;

@@ -46,6 +46,17 @@ struct CommandLimits {
 /// The range of a policy's commands (PolicyObservation::action_to_command) as shield limits.
 CommandLimits command_limits(const PolicyObservationConfig& observation);
 
+/// Making room: the straight commands (speed `speed`, omega 0, robot frame) that take a robot at
+/// `pose` (map frame) away from the nearest track seen in the last scan whose blob lies within
+/// `gap` metres of the robot's disc (`robot_radius`), best first: away from it (backwards when it
+/// lies ahead), and, when it lies beside the robot (within 5 cm of the line across the robot's
+/// centre), the other way too. Empty when no track is that close. Any track counts, moving or not:
+/// an obstacle that bounces between the robot and a wall is on average where it was, so no
+/// prediction of its motion shows a threat, and it touches the robot every half second until the
+/// robot moves.
+std::vector<Twist> room_making_commands(const Pose2& pose, const std::vector<TrackedObstacle>& tracks,
+                                        double robot_radius, double gap, double speed);
+
 class DynamicShield {
  public:
   /// Throws ParameterError for an invalid config.

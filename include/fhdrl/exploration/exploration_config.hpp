@@ -67,7 +67,15 @@ struct LoopConfig {
   /// cleared; or no progress while such marks are on the map. A delayed goal is a candidate again
   /// after moving_obstacle_delay_s, and the loop waits for it rather than end. A run of delays (each
   /// give-up within two delay periods of the last delay's end) lasts at most
-  /// moving_obstacle_patience_s; a give-up after that is struck as any other.
+  /// moving_obstacle_patience_s; a give-up after that is struck as any other, unless the way is
+  /// open but for the marks of a track seen moving (MovedObstacleEraser::moving_mark_cells):
+  /// something that moves is in the way now, and the goal is delayed again however long it took.
+  /// Making room: where something moves, a robot that stands or turns on the spot with a tracked
+  /// blob within make_room_gap_m of its disc drives straight away from it at make_room_speed
+  /// (where the costmap allows), so that an obstacle bouncing between it and a wall is let out.
+  bool make_room = true;
+  double make_room_gap_m = 0.08;
+  double make_room_speed = 0.12;
   double moving_obstacle_delay_s = 10.0;
   double moving_obstacle_patience_s = 300.0;
   /// When no selectable frontier is left but one would be reachable without the marks of what

@@ -41,11 +41,15 @@ enum class EndReason {
   NoFrontiers,           ///< no frontier was left on the robot's map
   UnreachableFrontiers,  ///< frontiers were left, but none with a path on the robot's costmap
   GoalsExhausted,        ///< reachable frontiers were left, and every one had been given up on (or refused)
+  /// frontiers were left, and every one with a path had been visited: the robot reached its goal
+  /// and the frontier stayed (GivenUpUnobservable: its unknown side cannot be seen from where the
+  /// robot can go, e.g. the far wall of a slot narrower than the robot, which rays only graze)
+  UnobservableFrontiers,
   TimeLimit,             ///< loop.time_limit_s of simulated time ran out
 };
 
-/// "running", "no_frontiers", "unreachable_frontiers", "goals_exhausted", "time_limit": the names
-/// summary.json and trials.csv carry.
+/// "running", "no_frontiers", "unreachable_frontiers", "goals_exhausted", "unobservable_frontiers",
+/// "time_limit": the names summary.json and trials.csv carry.
 const char* to_string(EndReason reason);
 
 /// Why a frontier that was left at the end was not explored.
@@ -125,9 +129,10 @@ struct LocalizationStats {
 MapAccuracy map_accuracy(const OccupancyGrid& map, const OccupancyGrid& ground_truth);
 
 struct TrialResult {
-  /// Exploration is done: the run ended because no frontier the robot could reach was left on its
-  /// own map (end_reason no_frontiers or unreachable_frontiers), and the ground truth agrees: at
-  /// least loop.completion_min_rate percent of the explorable area is known free.
+  /// Exploration is done: the run ended because no frontier the robot could reach and had not yet
+  /// looked at from its goal was left on its own map (end_reason no_frontiers, unreachable_frontiers
+  /// or unobservable_frontiers), and the ground truth agrees: at least loop.completion_min_rate
+  /// percent of the explorable area is known free.
   bool completed = false;
   EndReason end_reason = EndReason::Running;
   double time_s = 0.0;           ///< simulated seconds until exploration ended (the return is apart)
@@ -159,6 +164,7 @@ struct TrialResult {
   double moving_obstacle_wait_s = 0.0;    ///< seconds the loop waited to end while marks of moving obstacles were on the map
   int shield_interventions = 0;           ///< control periods in which the loop's DynamicShield replaced the command
   int stopping_guard_interventions = 0;   ///< control periods in which the stopping guard braked instead (loop.stopping_guard)
+  int make_room_moves = 0;                ///< control periods in which the robot drove away from a blob against it (loop.make_room)
   MapAccuracy map_accuracy;           ///< when exploration ended
   LocalizationStats localization;     ///< until exploration ended
 };
