@@ -433,6 +433,13 @@ void RecoverySequence::reset() {
   last_resort_state_ = LastResort::Pending;
 }
 
+void RecoverySequence::reset_to_last_resort() {
+  reset();
+  if (!last_resort_) return;
+  current_ = behaviours_.size();
+  last_resort_state_ = LastResort::Running;
+}
+
 RecoveryOutput RecoverySequence::update(const ControlInput& in) {
   if (!started_) {
     started_ = true;

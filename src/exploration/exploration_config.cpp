@@ -315,6 +315,7 @@ void add_loop_fields(FieldTable& t, LoopConfig& l) {
   t.add("loop", "return_to_start", l.return_to_start);
   t.add("loop", "stopping_guard", l.stopping_guard);
   t.add("loop", "escape", l.escape);
+  t.add("loop", "escape_repeated_stall", l.escape_repeated_stall);
   t.add("loop", "make_room", l.make_room);
   t.add("loop", "make_room_gap_m", l.make_room_gap_m);
   t.add("loop", "make_room_speed", l.make_room_speed);

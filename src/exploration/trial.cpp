@@ -90,6 +90,7 @@ struct ExplorationTrial::Impl {
   PlanResult what_if_plan;  // scratch: a plan on the map without moving obstacles' marks
   Path plan;
   double last_plan_time = -kInf;
+  std::optional<Vec2> last_recovery_start;  ///< estimated position where the last recovery began
   // A goal given up on. It stays in force until no other frontier is left; then every entry with
   // strikes to spare is lifted once more, so a goal that failed for a passing reason (a moving
   // obstacle, a map that was still growing) is retried before the run declares itself complete.
@@ -621,8 +622,16 @@ struct ExplorationTrial::Impl {
   }
 
   void start_recovery(bool start_blocked = false) {
-    result.recovery_events.push_back({sim.time(), sim.pose().position(), start_blocked});
-    recovery.reset();
+    // A recovery that begins where the last one did finds the robot where wait, back-up and spin
+    // left it: they have been tried here, so it goes straight to the last resort (the escape).
+    constexpr double kSamePlaceM = 0.01;
+    const Vec2 here = sim.estimated_pose().position();
+    const bool again = config.loop.escape && config.loop.escape_repeated_stall && last_recovery_start &&
+                       (here - *last_recovery_start).norm() < kSamePlaceM;
+    last_recovery_start = here;
+    result.recovery_events.push_back({sim.time(), sim.pose().position(), start_blocked, again});
+    if (again) recovery.reset_to_last_resort();
+    else recovery.reset();
     recovery.set_path(start_blocked ? Path{} : plan);
     ++result.recoveries;
     mode = Mode::Recovering;

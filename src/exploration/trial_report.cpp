@@ -43,7 +43,10 @@ nlohmann::ordered_json why_it_ended(const TrialResult& r) {
   nlohmann::ordered_json recoveries = nlohmann::ordered_json::array();
   for (const RecoveryEvent& e : r.recovery_events)
     recoveries.push_back(
-        {{"t_s", e.t_s}, {"robot", xy(e.robot)}, {"trigger", e.start_blocked ? "start_blocked" : "no_progress"}});
+        {{"t_s", e.t_s},
+         {"robot", xy(e.robot)},
+         {"trigger", e.start_blocked ? "start_blocked" : "no_progress"},
+         {"straight_to_escape", e.straight_to_escape}});
   why["recoveries"] = recoveries;
   // Where the explorable area not known free lies: the totals and the largest patches.
   const MissedTotals missed = missed_totals(r.missed_patches);

@@ -421,6 +421,35 @@ TEST(RecoverySequence, RunsTheLastResortOnlyWhenNothingMovedTheRobot) {
   }
 }
 
+// A stall where the behaviours have already been tried: reset_to_last_resort() skips them and runs
+// the last resort at once, even though they would move the robot; without a last resort it is a
+// plain reset.
+TEST(RecoverySequence, ResetToLastResortSkipsTheBehaviours) {
+  using Status = RecoveryOutput::Status;
+  std::vector<std::string> log;
+  std::vector<std::unique_ptr<RecoveryBehavior>> b;
+  b.push_back(std::make_unique<Scripted>("a", 30, Status::Done, &log));
+  RecoverySequence seq(std::move(b), std::make_unique<Scripted>("last", 2, Status::Done, &log));
+  seq.reset_to_last_resort();
+  EXPECT_EQ(seq.current_name(), "last");
+  EXPECT_EQ(run(seq, Pose2{}, 10.0).status, Status::Done);
+  EXPECT_EQ(log, (std::vector<std::string>{"last", "last"}));
+  EXPECT_EQ(seq.outcomes(), (std::vector<Status>{Status::Done}));
+  // The next plain reset runs the behaviours again (and, as they moved the robot, not the last resort).
+  log.clear();
+  seq.reset();
+  EXPECT_EQ(run(seq, Pose2{}, 10.0).status, Status::Done);
+  EXPECT_EQ(log, std::vector<std::string>(30, "a"));
+
+  std::vector<std::string> plain_log;
+  std::vector<std::unique_ptr<RecoveryBehavior>> only;
+  only.push_back(std::make_unique<Scripted>("a", 2, Status::Done, &plain_log));
+  RecoverySequence plain(std::move(only));
+  plain.reset_to_last_resort();
+  EXPECT_EQ(run(plain, Pose2{}, 10.0).status, Status::Done);
+  EXPECT_EQ(plain_log, (std::vector<std::string>{"a", "a"}));
+}
+
 // A robot wedged where it can neither back up nor turn (a corridor too narrow to turn in, a dead
 // end behind): the default sequence's back-up and spin fail, so the escape runs and gets it out.
 TEST(RecoverySequence, DefaultEscapesAWedgeWhereBackUpAndSpinFail) {

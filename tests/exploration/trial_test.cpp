@@ -373,6 +373,66 @@ class StuckController final : public Controller {
   void reset() override {}
 };
 
+// A path follower that turns to face its path and then finds its arc blocked, as Regulated Pure
+// Pursuit does where its box does not fit between specks (willow_full): it never drives.
+class FacesThenBlocksController final : public Controller {
+ public:
+  std::string name() const override { return "faces_then_blocks"; }
+  void set_path(const Path& path) override { path_ = path; }
+  ControlOutput compute(const ControlInput& in) override {
+    ControlOutput out;
+    if (path_.empty()) return out;
+    const Vec2 to = path_.back() - in.pose.position();
+    const double error = wrap_angle(std::atan2(to.y(), to.x()) - in.pose.yaw);
+    if (std::abs(error) > 0.2) out.command.omega = std::copysign(0.8, error);
+    else out.status = ControlOutput::Status::Blocked;
+    return out;
+  }
+  void reset() override { path_.clear(); }
+
+ private:
+  Path path_;
+};
+
+// Its back to a wall, the robot can neither back up nor drive: each recovery's spin turns it, the
+// controller turns it back, and the next recovery begins where the last one did. That one goes
+// straight to the escape, which drives it along its path; without escape_repeated_stall the spin
+// counts as moving it, the escape never runs, and the robot stays where it stood.
+TEST(FailureModes, ARecoveryWhereTheLastOneBeganGoesStraightToTheEscape) {
+  const OccupancyGrid world = make_world(6.0, 2.0, {});
+  const Pose2 start{0.42, 1.0, 0.0};
+  const auto run = [&](bool repeated_stall) {
+    ExplorationConfig config = fast_config();
+    config.loop.time_limit_s = 120.0;
+    config.loop.escape_repeated_stall = repeated_stall;
+    ExplorationTrial trial(world, config, start, 1, std::make_unique<FacesThenBlocksController>());
+    return trial.run();
+  };
+  const auto farthest = [&](const TrialResult& r) {
+    double d = 0.0;
+    for (const Vec2& p : r.trajectory) d = std::max(d, (p - start.position()).norm());
+    return d;
+  };
+  const auto escapes = [](const TrialResult& r) {
+    return std::count_if(r.recovery_events.begin(), r.recovery_events.end(),
+                         [](const RecoveryEvent& e) { return e.straight_to_escape; });
+  };
+  const TrialResult before = run(false);
+  ASSERT_GE(before.recoveries, 2);
+  EXPECT_EQ(escapes(before), 0);
+  EXPECT_LT(farthest(before), 0.03) << "back-up refused, spin in place: it never left its spot";
+  const TrialResult after = run(true);
+  ASSERT_GE(after.recoveries, 2);
+  EXPECT_FALSE(after.recovery_events.front().straight_to_escape) << "the first recovery runs the whole sequence";
+  EXPECT_GE(escapes(after), 1);
+  EXPECT_GT(farthest(after), 0.15) << "the escape drove it along its path (0.25 m of progress asked)";
+  const nlohmann::json j =
+      nlohmann::json::parse(deterministic_summary_json(after, {"corridor", "fh", "faces_then_blocks", 1, start, 0.0}));
+  int reported = 0;
+  for (const auto& e : j["why_it_ended"]["recoveries"]) reported += e["straight_to_escape"].get<bool>();
+  EXPECT_EQ(reported, escapes(after));
+}
+
 TEST(FailureModes, StuckRobotRecoversThenBlacklistsThenEnds) {
   const OccupancyGrid world = two_rooms();
   ExplorationConfig config = fast_config();

@@ -218,6 +218,9 @@ class RecoverySequence {
 
   /// Restarts from the first behaviour.
   void reset();
+  /// Restarts with the last resort alone, the behaviours skipped (as reset() where there is none):
+  /// for a stall where they have already been tried and left the robot where it was.
+  void reset_to_last_resort();
   /// Hands the plan (map frame, metres; empty for none) to every behaviour.
   void set_path(const Path& path);
   /// One control step (robot-frame command, m/s and rad/s); status Running or Done.

@@ -62,6 +62,11 @@ struct LoopConfig {
   /// When a recovery's wait, back-up and spin leave the robot where it was (wedged), end it with an
   /// escape: the fewest short moves, found on the costmap, that get it further along its path (Escape).
   bool escape = true;
+  /// With escape: a recovery that begins where the last one began (within 1 cm, estimated pose)
+  /// goes straight to the escape. The wait, back-up and spin were tried there and left the robot
+  /// where it was; a spin that turns it, after which the path follower turns it back to the same
+  /// blocked arc, would otherwise count as moving it and hold the escape back for good.
+  bool escape_repeated_stall = true;
   /// Moving obstacles: a goal given up while something moving blocks it is delayed, not struck.
   /// Blocked means: no path, but one once the marks of what moves (MovedObstacleEraser) are
   /// cleared; or no progress while such marks are on the map. A delayed goal is a candidate again
