@@ -4,6 +4,7 @@
 #include <fhdrl/io/atomic_file.hpp>
 
 #include "apps/app_runner.hpp"
+#include "test_paths.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,7 +13,6 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -29,8 +29,7 @@ namespace fs = std::filesystem;
 std::string binary() { return test::app_binary("fhdrl_bench"); }
 
 std::string scenario1() {
-  const char* data = std::getenv("FHDRL_DATA_DIR");
-  return std::string(data ? data : "data") + "/maps/scenario1.yaml";
+  return test::data_dir() + "/maps/scenario1.yaml";
 }
 
 // Starts fhdrl_bench with the arguments, stdout/stderr to `log`; returns its pid.

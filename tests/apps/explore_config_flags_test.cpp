@@ -3,13 +3,13 @@
 #include <fhdrl/io/atomic_file.hpp>
 
 #include "apps/app_runner.hpp"
+#include "test_paths.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -17,8 +17,7 @@ namespace fhdrl {
 namespace {
 
 std::string scenario1() {
-  const char* data = std::getenv("FHDRL_DATA_DIR");
-  return std::string(data ? data : "data") + "/maps/scenario1.yaml";
+  return test::data_dir() + "/maps/scenario1.yaml";
 }
 
 TEST(ExploreConfigFlags, TheConfigsSelectorHoldsUnlessTheFlagIsGiven) {

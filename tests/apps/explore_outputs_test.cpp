@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "scratch_dir.hpp"
+#include "test_paths.hpp"
 
 namespace fhdrl {
 namespace {
@@ -24,8 +25,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string shipped(const std::string& name) {
-  const char* data = std::getenv("FHDRL_DATA_DIR");
-  return std::string(data ? data : "data") + "/maps/" + name;
+  return test::data_dir() + "/maps/" + name;
 }
 
 fs::path fresh_dir() { return test::fresh_dir("fhdrl_explore_out"); }

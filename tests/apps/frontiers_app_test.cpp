@@ -3,13 +3,13 @@
 #include <fhdrl/io/map_io.hpp>
 
 #include "apps/app_runner.hpp"
+#include "test_paths.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -77,8 +77,8 @@ void check_json(const std::string& text, const Vec2& robot, double alpha, double
 }
 
 TEST(FrontiersApp, JsonMatchesFormulasOnEverySharedMap) {
-  const char* maps = std::getenv("FHDRL_SHARED_MAPS");
-  if (maps == nullptr || !fs::is_directory(maps)) GTEST_SKIP() << "FHDRL_SHARED_MAPS not available";
+  const std::string maps = test::shared_maps();
+  if (maps.empty() || !fs::is_directory(maps)) GTEST_SKIP() << "FHDRL_SHARED_MAPS not available";
   int checked = 0;
   std::size_t total_frontiers = 0;
   for (const auto& entry : fs::directory_iterator(maps)) {

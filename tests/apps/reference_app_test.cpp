@@ -1,11 +1,11 @@
 // Runs the built fhdrl_reference on scenario I and on bad input.
 #include "apps/app_runner.hpp"
+#include "test_paths.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -14,7 +14,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string scenario1() { return std::string(std::getenv("FHDRL_DATA_DIR")) + "/maps/scenario1.yaml"; }
+std::string scenario1() { return test::data_dir() + "/maps/scenario1.yaml"; }
 
 TEST(ReferenceApp, WritesTheTourAsJsonAndAPicture) {
   const fs::path out = fs::temp_directory_path() / ("fhdrl_reference_app_" + std::to_string(::getpid()));

@@ -1,16 +1,16 @@
 // Every app's --seed takes 0 .. 2^64 − 1 exactly: no wrap of -1, no clamp of 2^64, no "" as 0.
 #include "apps/app_runner.hpp"
+#include "test_paths.hpp"
 
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <string>
 #include <utility>
 
 namespace fhdrl {
 namespace {
 
-std::string scenario1() { return std::string(std::getenv("FHDRL_DATA_DIR")) + "/maps/scenario1.yaml"; }
+std::string scenario1() { return test::data_dir() + "/maps/scenario1.yaml"; }
 
 TEST(SeedOption, RefusedUnlessAWholeNumberInRange) {
   const std::string map_args = " --map " + scenario1() + " --out /tmp/fhdrl_seed_test";

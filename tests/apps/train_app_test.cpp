@@ -1,10 +1,10 @@
 // Runs the built fhdrl_train: its --eval JSON, the stand-still baseline, and its errors.
 #include "apps/app_runner.hpp"
+#include "test_paths.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -18,8 +18,7 @@ namespace fs = std::filesystem;
 test::AppRun run(const std::string& args) { return test::run_app("fhdrl_train", args); }
 
 std::string shipped_weights() {
-  const char* data = std::getenv("FHDRL_DATA_DIR");
-  return std::string(data ? data : "data") + "/../weights/td3_actor.safetensors";
+  return test::data_dir() + "/../weights/td3_actor.safetensors";
 }
 
 TEST(TrainApp, EvalPrintsOneJsonLineWithTheAcceptanceFields) {

@@ -10,6 +10,8 @@
 #include <map>
 #include <utility>
 
+#include "test_paths.hpp"
+
 namespace fhdrl {
 namespace {
 
@@ -32,7 +34,7 @@ void flatten(const YAML::Node& node, const std::string& prefix, std::map<std::st
 }
 
 TEST(ExplorationConfig, ShippedDefaultsFileStatesEveryFieldAtItsCompiledDefault) {
-  const std::string path = std::string(std::getenv("FHDRL_DATA_DIR")) + "/../configs/default.yaml";
+  const std::string path = test::data_dir() + "/../configs/default.yaml";
   std::map<std::string, std::string> in_file;
   flatten(YAML::LoadFile(path), "", in_file);
   const auto compiled = exploration_config_fields(ExplorationConfig{});

@@ -15,6 +15,8 @@
 #include <filesystem>
 #include <vector>
 
+#include "test_paths.hpp"
+
 namespace fhdrl {
 namespace {
 
@@ -36,7 +38,7 @@ TEST(ControllerFactory, BuildsTheTd3ControllerFromAWeightsFile) {
 TEST(Td3Policy, DrivesAlongACorridorWithoutCollision) {
   std::string weights;
   if (const char* w = std::getenv("FHDRL_TD3_WEIGHTS")) weights = w;
-  else if (const char* d = std::getenv("FHDRL_DATA_DIR")) weights = default_weights_path(d);
+  else weights = default_weights_path(test::data_dir());
   if (weights.empty() || !std::filesystem::exists(weights)) GTEST_SKIP() << "no shipped TD3 weights at " << weights;
 
   GridGeometry g;

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "exploration/world_builder.hpp"
+#include "test_paths.hpp"
 
 namespace fhdrl {
 namespace {
@@ -20,8 +21,7 @@ using test::make_world;
 
 std::string weights_path() {
   if (const char* w = std::getenv("FHDRL_TD3_WEIGHTS")) return w;
-  const char* d = std::getenv("FHDRL_DATA_DIR");
-  return default_weights_path(d ? d : "data");
+  return default_weights_path(test::data_dir());
 }
 
 // Two 3 x 4 m rooms; the wall between them (x = 2.9..3.1) has one door of `door` metres at y = 2.

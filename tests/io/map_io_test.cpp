@@ -15,6 +15,8 @@
 
 #include <unistd.h>
 
+#include "test_paths.hpp"
+
 namespace fhdrl {
 namespace {
 
@@ -477,8 +479,8 @@ double yaml_number(const std::string& yaml, const std::string& key) {
 }
 
 TEST(MapIoSharedMaps, EveryMapMatchesAnIndependentCount) {
-  const char* env = std::getenv("FHDRL_SHARED_MAPS");
-  if (!env || !fs::is_directory(env)) GTEST_SKIP() << "FHDRL_SHARED_MAPS not set or missing";
+  const std::string env = test::shared_maps();
+  if (env.empty() || !fs::is_directory(env)) GTEST_SKIP() << "FHDRL_SHARED_MAPS not set or missing";
   int maps = 0;
   for (const auto& entry : fs::directory_iterator(env)) {
     if (entry.path().extension() != ".yaml") continue;

@@ -3,11 +3,12 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
+
+#include "test_paths.hpp"
 
 namespace fhdrl {
 namespace {
@@ -19,7 +20,7 @@ std::string write_temp(const std::string& name, const std::string& text) {
 }
 
 TEST(Td3TrainingConfig, ShippedConfigLoadsAndValidates) {
-  const std::string path = std::string(std::getenv("FHDRL_DATA_DIR")) + "/../configs/td3.yaml";
+  const std::string path = test::data_dir() + "/../configs/td3.yaml";
   const Td3TrainingConfig c = load_td3_training_config(path);
   EXPECT_NO_THROW(c.validate());
   EXPECT_EQ(c.env.observation.sectors, 24);
@@ -82,7 +83,7 @@ Td3TrainingConfig shipped_td3_yaml_expected() {
 }
 
 TEST(Td3TrainingConfig, ShippedConfigStatesEveryKeyWithItsDefaultOrADocumentedOverride) {
-  const std::string path = std::string(std::getenv("FHDRL_DATA_DIR")) + "/../configs/td3.yaml";
+  const std::string path = test::data_dir() + "/../configs/td3.yaml";
   const auto expected = td3_training_config_fields(shipped_td3_yaml_expected());
   std::vector<std::string> names;
   for (const auto& [name, value] : expected) names.push_back(name);

@@ -7,12 +7,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <limits>
 #include <optional>
 #include <queue>
 #include <string>
 #include <vector>
+
+#include "../test_paths.hpp"
 
 namespace fhdrl::test {
 
@@ -135,8 +136,7 @@ inline std::vector<Pose2> path_poses(const OccupancyGrid& truth, int count, int 
 
 /// The folder of the shared ROS maps, or empty when it is not available.
 inline std::string shared_maps_dir() {
-  const char* dir = std::getenv("FHDRL_SHARED_MAPS");
-  return dir ? std::string(dir) : std::string();
+  return shared_maps();
 }
 
 }  // namespace fhdrl::test

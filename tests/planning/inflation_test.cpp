@@ -7,11 +7,11 @@
 #include <gtest/gtest.h>
 
 #include "planning/squared_distance.hpp"
+#include "test_paths.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <string>
@@ -220,9 +220,9 @@ TEST(Inflation, ValidateNamesTheField) {
 
 // A brute-force nearest-obstacle search on a crop of a real map.
 TEST(InflationSharedMap, MatchesBruteForceOnACrop) {
-  const char* env = std::getenv("FHDRL_SHARED_MAPS");
-  const std::string yaml = env ? std::string(env) + "/tb_stage_maze.yaml" : "";
-  if (!env || !std::filesystem::exists(yaml)) GTEST_SKIP() << "shared maps not available";
+  const std::string maps = test::shared_maps();
+  const std::string yaml = maps.empty() ? "" : maps + "/tb_stage_maze.yaml";
+  if (maps.empty() || !std::filesystem::exists(yaml)) GTEST_SKIP() << "shared maps not available";
   const OccupancyGrid full = load_map(yaml).grid;
   const int w = std::min(70, full.width()), h = std::min(70, full.height());
   const int x0 = (full.width() - w) / 2, y0 = (full.height() - h) / 2;

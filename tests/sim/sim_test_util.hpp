@@ -3,10 +3,11 @@
 #include <fhdrl/core/occupancy_grid.hpp>
 
 #include <cstdint>
-#include <cstdlib>
 #include <cstring>
 #include <optional>
 #include <string>
+
+#include "test_paths.hpp"
 
 namespace fhdrl::test {
 
@@ -32,9 +33,9 @@ struct Hasher {
 
 // Path of a shared map's YAML, or nullopt when the shared maps folder is absent.
 inline std::optional<std::string> shared_map(const std::string& name) {
-  const char* dir = std::getenv("FHDRL_SHARED_MAPS");
-  if (dir == nullptr) return std::nullopt;
-  const std::string path = std::string(dir) + "/" + name + ".yaml";
+  const std::string dir = shared_maps();
+  if (dir.empty()) return std::nullopt;
+  const std::string path = dir + "/" + name + ".yaml";
   if (FILE* f = std::fopen(path.c_str(), "r")) {
     std::fclose(f);
     return path;
