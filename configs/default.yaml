@@ -232,6 +232,7 @@ loop:
   stopping_guard: true         # brake where a command's stop (accel-limited coast) would touch a lethal cell
   escape: true                 # when back-up and spin leave the robot where it was: short moves, planned on the costmap, further along the path
   escape_repeated_stall: true  # a recovery that begins where the last one began goes straight to the escape
+  retrace: true                # where the escape finds no way: back along the robot's own track, up to 1 m
   make_room: true              # where something moves: standing with a tracked blob against it, drive straight away
   make_room_gap_m: 0.08        # m between the blob and the robot's disc (dynamic_shield.robot_radius) that is enough room
   make_room_speed: 0.12        # m/s of that move

@@ -35,6 +35,10 @@ RecoveryBehavior::~RecoveryBehavior() = default;
 
 void RecoveryBehavior::set_path(const Path&) {}
 
+void RecoveryBehavior::set_track(const Path&) {}
+
+void RecoveryBehavior::reset_from(std::size_t) { reset(); }
+
 void SpinConfig::validate() const {
   require(std::isfinite(angle) && angle != 0.0, "SpinConfig.angle", "finite and non-zero", angle);
   require(std::isfinite(max_angular_vel) && max_angular_vel > 0.0, "SpinConfig.max_angular_vel", "finite and > 0",
@@ -433,9 +437,10 @@ void RecoverySequence::reset() {
   last_resort_state_ = LastResort::Pending;
 }
 
-void RecoverySequence::reset_to_last_resort() {
+void RecoverySequence::reset_to_last_resort(std::size_t stage) {
   reset();
   if (!last_resort_) return;
+  last_resort_->reset_from(stage);
   current_ = behaviours_.size();
   last_resort_state_ = LastResort::Running;
 }
@@ -470,6 +475,11 @@ RecoveryOutput RecoverySequence::update(const ControlInput& in) {
   return done;
 }
 
+void RecoverySequence::set_track(const Path& track) {
+  for (auto& b : behaviours_) b->set_track(track);
+  if (last_resort_) last_resort_->set_track(track);
+}
+
 void RecoverySequence::set_path(const Path& path) {
   for (auto& b : behaviours_) b->set_path(path);
   if (last_resort_) last_resort_->set_path(path);
@@ -481,12 +491,19 @@ std::string RecoverySequence::current_name() const {
 }
 
 RecoverySequence make_default_recovery(const WaitConfig& wait, const BackUpConfig& back_up, const SpinConfig& spin,
-                                       const std::optional<EscapeConfig>& escape) {
+                                       const std::optional<EscapeConfig>& escape,
+                                       const std::optional<RetraceConfig>& retrace) {
   std::vector<std::unique_ptr<RecoveryBehavior>> behaviours;
   behaviours.push_back(std::make_unique<Wait>(wait));
   behaviours.push_back(std::make_unique<BackUp>(back_up));
   behaviours.push_back(std::make_unique<Spin>(spin));
-  return RecoverySequence(std::move(behaviours), escape ? std::make_unique<Escape>(*escape) : nullptr);
+  std::vector<std::unique_ptr<RecoveryBehavior>> last;
+  if (escape) last.push_back(std::make_unique<Escape>(*escape));
+  if (retrace) last.push_back(std::make_unique<Retrace>(*retrace));
+  std::unique_ptr<RecoveryBehavior> last_resort;
+  if (last.size() == 1) last_resort = std::move(last.front());
+  else if (last.size() > 1) last_resort = std::make_unique<Fallback>(std::move(last));
+  return RecoverySequence(std::move(behaviours), std::move(last_resort));
 }
 
 }  // namespace fhdrl

@@ -316,6 +316,7 @@ void add_loop_fields(FieldTable& t, LoopConfig& l) {
   t.add("loop", "stopping_guard", l.stopping_guard);
   t.add("loop", "escape", l.escape);
   t.add("loop", "escape_repeated_stall", l.escape_repeated_stall);
+  t.add("loop", "retrace", l.retrace);
   t.add("loop", "make_room", l.make_room);
   t.add("loop", "make_room_gap_m", l.make_room_gap_m);
   t.add("loop", "make_room_speed", l.make_room_speed);

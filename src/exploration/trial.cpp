@@ -91,6 +91,8 @@ struct ExplorationTrial::Impl {
   Path plan;
   double last_plan_time = -kInf;
   std::optional<Vec2> last_recovery_start;  ///< estimated position where the last recovery began
+  int repeats_here = 0;  ///< recoveries in a row that began there, less one
+  Path recent_track;  ///< estimated positions at least 2 cm apart, the last 200-400 of them
   // A goal given up on. It stays in force until no other frontier is left; then every entry with
   // strikes to spare is lifted once more, so a goal that failed for a passing reason (a moving
   // obstacle, a map that was still growing) is retried before the run declares itself complete.
@@ -123,8 +125,9 @@ struct ExplorationTrial::Impl {
         selector(chooser ? std::move(chooser) : make_selector(config.selector, config.heuristic)),
         planner(config.planner, config.inflation),
         controller(ctrl ? std::move(ctrl) : std::make_unique<RegulatedPurePursuit>(config.controller)),
-        recovery(make_default_recovery({}, {}, {}, config.loop.escape ? std::optional<EscapeConfig>(EscapeConfig{})
-                                                                      : std::nullopt)),
+        recovery(make_default_recovery(
+            {}, {}, {}, config.loop.escape ? std::optional<EscapeConfig>(EscapeConfig{}) : std::nullopt,
+            config.loop.retrace ? std::optional<RetraceConfig>(RetraceConfig{}) : std::nullopt)),
         area(truth, start, config.inflation, config.sim.treat_unknown_as_solid),
         eraser(truth.geometry, config.mapping, config.moved_obstacles),
         shield(config.shield, CommandLimits{config.controller.max_linear_vel, config.controller.max_linear_vel,
@@ -269,6 +272,14 @@ struct ExplorationTrial::Impl {
   }
 
   void record(double t) {
+    // The robot's own recent track (estimated pose), for a recovery that drives back along it.
+    constexpr double kTrackSpacingM = 0.02;
+    constexpr std::size_t kTrackPoints = 200;
+    const Vec2 e = sim.estimated_pose().position();
+    if (recent_track.empty() || (e - recent_track.back()).norm() >= kTrackSpacingM) {
+      if (recent_track.size() >= 2 * kTrackPoints) recent_track.erase(recent_track.begin(), recent_track.begin() + kTrackPoints);
+      recent_track.push_back(e);
+    }
     const Vec2 p = sim.pose().position();
     if ((p - result.trajectory.back()).norm() >= config.loop.trajectory_spacing_m) result.trajectory.push_back(p);
     if (t + 1e-9 >= next_timeline) {
@@ -622,17 +633,21 @@ struct ExplorationTrial::Impl {
   }
 
   void start_recovery(bool start_blocked = false) {
-    // A recovery that begins where the last one did finds the robot where wait, back-up and spin
-    // left it: they have been tried here, so it goes straight to the last resort (the escape).
+    // A recovery that begins where the last one began finds the robot where that one left it: what
+    // it tried has been tried there. The first repeat goes straight to the last resort's escape,
+    // the next ones to its retrace (back along the robot's own track), where that is on.
     constexpr double kSamePlaceM = 0.01;
     const Vec2 here = sim.estimated_pose().position();
     const bool again = config.loop.escape && config.loop.escape_repeated_stall && last_recovery_start &&
                        (here - *last_recovery_start).norm() < kSamePlaceM;
     last_recovery_start = here;
-    result.recovery_events.push_back({sim.time(), sim.pose().position(), start_blocked, again});
-    if (again) recovery.reset_to_last_resort();
+    repeats_here = again ? repeats_here + 1 : 0;
+    if (again) recovery.reset_to_last_resort(static_cast<std::size_t>(repeats_here - 1));
     else recovery.reset();
+    result.recovery_events.push_back(
+        {sim.time(), sim.pose().position(), start_blocked, again ? recovery.current_name() : std::string()});
     recovery.set_path(start_blocked ? Path{} : plan);
+    recovery.set_track(recent_track);
     ++result.recoveries;
     mode = Mode::Recovering;
   }

@@ -46,7 +46,7 @@ nlohmann::ordered_json why_it_ended(const TrialResult& r) {
         {{"t_s", e.t_s},
          {"robot", xy(e.robot)},
          {"trigger", e.start_blocked ? "start_blocked" : "no_progress"},
-         {"straight_to_escape", e.straight_to_escape}});
+         {"straight_to", e.straight_to}});
   why["recoveries"] = recoveries;
   // Where the explorable area not known free lies: the totals and the largest patches.
   const MissedTotals missed = missed_totals(r.missed_patches);

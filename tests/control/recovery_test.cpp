@@ -352,6 +352,44 @@ TEST(Escape, RejectsBadConfig) {
   EXPECT_THROW(Escape{c}, ParameterError);
 }
 
+// A robot that drove 1 m forward into a dead end 0.45 m wide (too narrow to turn in) backs out along
+// the track it came by, to its far end; without a track, or with one its back cannot follow, it
+// fails at once.
+TEST(Retrace, BacksOutAlongTheTrackItCameBy) {
+  const Costmap cm = narrow_corridor(false);  // open at the top (y = 1 m), closed at the bottom
+  Path track;
+  for (int k = 0; k <= 60; ++k) track.push_back({0.775, 1.8 - 0.02 * k});  // drove down from y 1.8 to 0.6
+  const Pose2 wedged{0.775, 0.6, -M_PI / 2};
+  Retrace retrace;
+  retrace.set_track(track);
+  const RunResult r = run(retrace, wedged, 60.0, &cm);
+  EXPECT_EQ(r.status, RecoveryOutput::Status::Done);
+  EXPECT_NEAR(r.pose.y, 1.6, 0.05) << "1 m back along the track";
+  EXPECT_NEAR(r.pose.x, 0.775, 0.03);
+  EXPECT_NEAR(wrap_angle(r.pose.yaw + M_PI / 2), 0.0, 0.1) << "it reversed, it did not turn round";
+  EXPECT_LT(r.max_v, 0.0) << "only backwards";
+
+  Retrace no_track;
+  EXPECT_EQ(run(no_track, wedged, 5.0, &cm).status, RecoveryOutput::Status::Failed);
+  Retrace sideways;
+  Path beside;
+  for (int k = 0; k <= 30; ++k) beside.push_back({0.2 + 0.02 * k, 0.6});  // came in from the side: its back faces up
+  sideways.set_track(beside);
+  EXPECT_EQ(run(sideways, wedged, 5.0, &cm).status, RecoveryOutput::Status::Failed);
+}
+
+TEST(RetraceConfig, RejectsBadValues) {
+  RetraceConfig c;
+  c.distance = 0.0;
+  EXPECT_THROW(Retrace{c}, ParameterError);
+  c = {};
+  c.max_heading_error = 4.0;
+  EXPECT_THROW(Retrace{c}, ParameterError);
+  c = {};
+  c.speed = std::nan("");
+  EXPECT_THROW(Retrace{c}, ParameterError);
+}
+
 // Ends after a fixed number of updates with a chosen status, logging when it runs.
 class Scripted final : public RecoveryBehavior {
  public:
@@ -448,6 +486,41 @@ TEST(RecoverySequence, ResetToLastResortSkipsTheBehaviours) {
   plain.reset_to_last_resort();
   EXPECT_EQ(run(plain, Pose2{}, 10.0).status, Status::Done);
   EXPECT_EQ(plain_log, (std::vector<std::string>{"a", "a"}));
+}
+
+// The first behaviour that works: a failure hands over to the next in the same step; reset_from
+// skips the ones before a stage; Failed once all have failed.
+TEST(Fallback, RunsTheNextWhereOneFails) {
+  using Status = RecoveryOutput::Status;
+  std::vector<std::string> log;
+  const auto make = [&](Status first) {
+    std::vector<std::unique_ptr<RecoveryBehavior>> b;
+    b.push_back(std::make_unique<Scripted>("escape", 1, first, &log));
+    b.push_back(std::make_unique<Scripted>("retrace", 2, Status::Done, &log));
+    return Fallback(std::move(b));
+  };
+  Fallback fails_first = make(Status::Failed);
+  EXPECT_EQ(fails_first.name(), "escape");
+  EXPECT_EQ(run(fails_first, Pose2{}, 10.0).status, Status::Done);
+  EXPECT_EQ(log, (std::vector<std::string>{"escape", "retrace", "retrace"}));
+  EXPECT_EQ(fails_first.name(), "retrace");
+  log.clear();
+  Fallback works_first = make(Status::Done);
+  EXPECT_EQ(run(works_first, Pose2{}, 10.0).status, Status::Done);
+  EXPECT_EQ(log, (std::vector<std::string>{"escape"}));
+  log.clear();
+  works_first.reset_from(1);
+  EXPECT_EQ(run(works_first, Pose2{}, 10.0).status, Status::Done);
+  EXPECT_EQ(log, (std::vector<std::string>{"retrace", "retrace"}));
+  log.clear();
+  works_first.reset_from(7);  // past the last: the last
+  EXPECT_EQ(works_first.name(), "retrace");
+  std::vector<std::unique_ptr<RecoveryBehavior>> both_fail;
+  both_fail.push_back(std::make_unique<Scripted>("a", 1, Status::Failed, &log));
+  both_fail.push_back(std::make_unique<Scripted>("b", 1, Status::Failed, &log));
+  Fallback none(std::move(both_fail));
+  EXPECT_EQ(run(none, Pose2{}, 10.0).status, Status::Failed);
+  EXPECT_THROW(Fallback(std::vector<std::unique_ptr<RecoveryBehavior>>{}), ParameterError);
 }
 
 // A robot wedged where it can neither back up nor turn (a corridor too narrow to turn in, a dead

@@ -415,7 +415,7 @@ TEST(FailureModes, ARecoveryWhereTheLastOneBeganGoesStraightToTheEscape) {
   };
   const auto escapes = [](const TrialResult& r) {
     return std::count_if(r.recovery_events.begin(), r.recovery_events.end(),
-                         [](const RecoveryEvent& e) { return e.straight_to_escape; });
+                         [](const RecoveryEvent& e) { return e.straight_to == "escape"; });
   };
   const TrialResult before = run(false);
   ASSERT_GE(before.recoveries, 2);
@@ -423,13 +423,13 @@ TEST(FailureModes, ARecoveryWhereTheLastOneBeganGoesStraightToTheEscape) {
   EXPECT_LT(farthest(before), 0.03) << "back-up refused, spin in place: it never left its spot";
   const TrialResult after = run(true);
   ASSERT_GE(after.recoveries, 2);
-  EXPECT_FALSE(after.recovery_events.front().straight_to_escape) << "the first recovery runs the whole sequence";
+  EXPECT_EQ(after.recovery_events.front().straight_to, "") << "the first recovery runs the whole sequence";
   EXPECT_GE(escapes(after), 1);
   EXPECT_GT(farthest(after), 0.15) << "the escape drove it along its path (0.25 m of progress asked)";
   const nlohmann::json j =
       nlohmann::json::parse(deterministic_summary_json(after, {"corridor", "fh", "faces_then_blocks", 1, start, 0.0}));
   int reported = 0;
-  for (const auto& e : j["why_it_ended"]["recoveries"]) reported += e["straight_to_escape"].get<bool>();
+  for (const auto& e : j["why_it_ended"]["recoveries"]) reported += e["straight_to"].get<std::string>() == "escape";
   EXPECT_EQ(reported, escapes(after));
 }
 

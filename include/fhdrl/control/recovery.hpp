@@ -26,11 +26,17 @@ class RecoveryBehavior {
   virtual std::string name() const = 0;
   /// Forgets progress; the next update() starts afresh.
   virtual void reset() = 0;
+  /// As reset(), but a behaviour made of stages (Fallback) starts at `stage` (the last one where
+  /// there are fewer). The default is reset().
+  virtual void reset_from(std::size_t stage);
   /// One control step; the command is in the robot frame (m/s, rad/s).
   virtual RecoveryOutput update(const ControlInput& in) = 0;
   /// The global plan the robot was following (map frame, metres), or an empty one; a behaviour
   /// that aims somewhere reads it. The default ignores it.
   virtual void set_path(const Path& path);
+  /// Where the robot has just been (map frame, metres, oldest first, its position now last); a
+  /// behaviour that drives back the way it came reads it. The default ignores it.
+  virtual void set_track(const Path& track);
 };
 
 struct SpinConfig {
@@ -205,6 +211,70 @@ class Escape final : public RecoveryBehavior {
   double turned_ = 0.0;
 };
 
+struct RetraceConfig {
+  double distance = 1.0;         ///< m of the recorded track to drive back along
+  double speed = 0.05;           ///< m/s of the reversing, magnitude
+  double lookahead = 0.15;       ///< m along the track behind the robot to the point it steers its back to
+  double heading_gain = 1.5;     ///< rad/s of turn per rad of error between its back and that point
+  double max_angular_vel = 0.4;  ///< rad/s
+  double max_heading_error = 0.6;  ///< rad: beyond it the track cannot be reversed along (Failed)
+  double tolerance = 0.03;       ///< m from the end of the way back that counts as there
+  double linear_accel = 2.5;     ///< m/s^2
+  double angular_accel = 3.2;    ///< rad/s^2
+  double timeout_s = 60.0;       ///< s, then Failed
+  CollisionCheckConfig collision;
+
+  /// Throws ParameterError naming the field and the bad value.
+  void validate() const;
+};
+
+/// Drives backwards along the track the robot came by (set_track), up to `distance` metres of it:
+/// the way in was clear for the box, so the way back is, where the map has not changed. For a
+/// wedge that the escape's search cannot leave (a box among specks it entered driving forward, with
+/// no room to turn): its back steers to the point `lookahead` behind it on the track. Failed at once
+/// without a track of at least 0.1 m, when its back would have to turn more than max_heading_error
+/// to follow it, or when a command's next half second collides on the costmap.
+class Retrace final : public RecoveryBehavior {
+ public:
+  /// Throws ParameterError if the config is invalid.
+  explicit Retrace(const RetraceConfig& config = {});
+  std::string name() const override { return "retrace"; }
+  void reset() override;
+  void set_track(const Path& track) override { track_ = track; }
+  RecoveryOutput update(const ControlInput& in) override;
+
+ private:
+  RetraceConfig config_;
+  CollisionChecker checker_;
+  Path track_;
+  Path way_back_;          ///< the track's last `distance` metres, newest first
+  std::size_t next_ = 0;   ///< index in way_back_ of the next point not yet passed
+  bool started_ = false;
+  double start_time_ = 0.0;
+};
+
+/// Runs behaviours in order until one ends Done (then Done); Failed once every one has failed.
+/// Plans and tracks go to all of them.
+class Fallback final : public RecoveryBehavior {
+ public:
+  /// Throws ParameterError on an empty list or a null behaviour.
+  explicit Fallback(std::vector<std::unique_ptr<RecoveryBehavior>> behaviours);
+  /// The name of the behaviour now running ("escape", "retrace"; the last one's once all ended).
+  std::string name() const override;
+  void reset() override;
+  /// Starts at behaviour `stage` (the last one where there are fewer), skipping those before it.
+  void reset_from(std::size_t stage) override;
+  void set_path(const Path& path) override;
+  void set_track(const Path& track) override;
+  RecoveryOutput update(const ControlInput& in) override;
+  /// Index of the behaviour now running (== the count once ended).
+  std::size_t current() const { return current_; }
+
+ private:
+  std::vector<std::unique_ptr<RecoveryBehavior>> behaviours_;
+  std::size_t current_ = 0;
+};
+
 /// Runs behaviours in order. A behaviour that fails is recorded and the next one starts; the
 /// sequence is Done once every behaviour has ended. It never reports Failed itself: the caller
 /// reads outcomes() (e.g. to blacklist the goal when nothing helped).
@@ -219,10 +289,13 @@ class RecoverySequence {
   /// Restarts from the first behaviour.
   void reset();
   /// Restarts with the last resort alone, the behaviours skipped (as reset() where there is none):
-  /// for a stall where they have already been tried and left the robot where it was.
-  void reset_to_last_resort();
+  /// for a stall where they have already been tried and left the robot where it was. A last resort
+  /// made of stages (Fallback: escape, then retrace) starts at `stage`.
+  void reset_to_last_resort(std::size_t stage = 0);
   /// Hands the plan (map frame, metres; empty for none) to every behaviour.
   void set_path(const Path& path);
+  /// Hands the track the robot came by (map frame, metres, oldest first) to every behaviour.
+  void set_track(const Path& track);
   /// One control step (robot-frame command, m/s and rad/s); status Running or Done.
   RecoveryOutput update(const ControlInput& in);
 
@@ -248,9 +321,11 @@ class RecoverySequence {
 };
 
 /// The usual order: wait, then back up, then spin; escape as the last resort, when none of them
-/// moved the robot (left out when `escape` is empty).
+/// moved the robot (left out when `escape` is empty), and where the escape fails, retrace (left out
+/// when `retrace` is empty; alone as the last resort without an escape).
 RecoverySequence make_default_recovery(const WaitConfig& wait = {}, const BackUpConfig& back_up = {},
                                        const SpinConfig& spin = {},
-                                       const std::optional<EscapeConfig>& escape = EscapeConfig{});
+                                       const std::optional<EscapeConfig>& escape = EscapeConfig{},
+                                       const std::optional<RetraceConfig>& retrace = std::nullopt);
 
 }  // namespace fhdrl

@@ -67,6 +67,10 @@ struct LoopConfig {
   /// where it was; a spin that turns it, after which the path follower turns it back to the same
   /// blocked arc, would otherwise count as moving it and hold the escape back for good.
   bool escape_repeated_stall = true;
+  /// Where the escape finds no way: drive back along the track the robot came by, up to 1 m of it
+  /// (Retrace): the way in was clear for the box. For a box that drove forward into a gap among
+  /// specks and can neither turn there nor find a pose further along its plan.
+  bool retrace = true;
   /// Moving obstacles: a goal given up while something moving blocks it is delayed, not struck.
   /// Blocked means: no path, but one once the marks of what moves (MovedObstacleEraser) are
   /// cleared; or no progress while such marks are on the map. A delayed goal is a candidate again

@@ -95,7 +95,9 @@ struct RecoveryEvent {
   double t_s = 0.0;
   Vec2 robot{0.0, 0.0};      ///< map frame: where the robot stalled
   bool start_blocked = false; ///< the planner found the robot inside an obstacle's band (else: no progress)
-  bool straight_to_escape = false;  ///< began where the last one began: the escape alone (loop.escape_repeated_stall)
+  /// Began where the last one began: the last resort it went straight to ("escape" the first time,
+  /// "retrace" after; loop.escape_repeated_stall), else empty.
+  std::string straight_to;
 };
 
 /// The drive back to the start pose after exploration (loop.return_to_start).
