@@ -5,24 +5,15 @@ leg-sized (4-6 cm) square legs, for the static-collision acceptance of issue 15.
     python3 scripts/make_clutter_map.py --out /tmp/clutter [--seed 1] [--resolution 0.02]
 
 Writes clutter.yaml + clutter.pgm (P5, trinary: 254 free, 0 occupied). Standard library only and
-deterministic (its own LCG). Furniture keeps 0.6 m of floor to every other piece and to the walls
+deterministic (the LCG of map_rng.py). Furniture keeps 0.6 m of floor to every other piece and to the walls
 (the footprint is 0.306 m wide), so every free region stays connected through gaps the robot fits.
 """
 import argparse
 import os
 
+from map_rng import Lcg
+
 FREE, OCCUPIED = 254, 0
-
-
-class Lcg:
-    """64-bit LCG (Knuth's MMIX constants); deterministic everywhere."""
-
-    def __init__(self, seed):
-        self.state = (seed * 6364136223846793005 + 1442695040888963407) % (1 << 64)
-
-    def uniform(self, lo, hi):
-        self.state = (self.state * 6364136223846793005 + 1442695040888963407) % (1 << 64)
-        return lo + (hi - lo) * ((self.state >> 11) / float(1 << 53))
 
 
 def main():

@@ -5,7 +5,7 @@ and furniture blocks inside the rooms. A map nobody has seen: for held-out bench
     python3 scripts/make_office_map.py --out /tmp/offices --seed 7 [--width 24 --height 16]
 
 Writes office_<seed>.yaml + office_<seed>.pgm (ROS map_server format, P5, trinary: 254 free,
-0 occupied) into --out. Standard library only and deterministic (its own LCG): the same seed gives
+0 occupied) into --out. Standard library only and deterministic (the LCG of map_rng.py): the same seed gives
 the same bytes everywhere.
 
 How a floor is made: the outline (walls `--wall` thick) is split in two along its longer side at a
@@ -20,18 +20,9 @@ door or a passage the 0.31 m wide robot needs.
 import argparse
 import os
 
+from map_rng import Lcg
+
 FREE, OCCUPIED = 254, 0
-
-
-class Lcg:
-    """64-bit LCG (Knuth's MMIX constants); deterministic everywhere."""
-
-    def __init__(self, seed):
-        self.state = (seed * 6364136223846793005 + 1442695040888963407) % (1 << 64)
-
-    def uniform(self, lo, hi):
-        self.state = (self.state * 6364136223846793005 + 1442695040888963407) % (1 << 64)
-        return lo + (hi - lo) * ((self.state >> 11) / float(1 << 53))
 
 
 def parse_args():

@@ -4,7 +4,7 @@
     python3 scripts/make_scenario_maps.py [--description data/maps/scenarios.json] [--out data/maps]
 
 Writes <name>.yaml + <name>.pgm (P5, trinary: 254 free, 0 occupied) for every scenario. Standard
-library only, and deterministic: the maze uses its own LCG, so the same seed draws the same maze
+library only, and deterministic: the maze uses the LCG of map_rng.py, so the same seed draws the same maze
 on every Python version.
 """
 import argparse
@@ -13,18 +13,9 @@ import math
 import os
 import sys
 
+from map_rng import Lcg
+
 FREE, OCCUPIED = 254, 0
-
-
-class Lcg:
-    """64-bit LCG (Knuth's MMIX constants); deterministic everywhere."""
-
-    def __init__(self, seed):
-        self.state = (seed * 6364136223846793005 + 1442695040888963407) % (1 << 64)
-
-    def below(self, n):
-        self.state = (self.state * 6364136223846793005 + 1442695040888963407) % (1 << 64)
-        return (self.state >> 33) % n
 
 
 def maze_walls(spec, wall):
